@@ -118,15 +118,38 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
 
     gsl_odeiv2_system sys = {gearbox_rhs, gearbox_jacobian, gearbox_state_size(m), (void *)m};
     gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, step_type(kind), 1e-7, c->atol, c->rtol);
-    if (!d) {
+    /* The error of every state is weighed as a displacement on the line of
+     * action: angles times their base radius, velocities over the Nyquist
+     * angular frequency pi fs (a velocity error dv moves a component the
+     * output can still show by dv / (pi fs)).  With a plain atol on every
+     * component, the ~1e-9 and ~5e-8 s velocity transients of the stiff
+     * couplings after each mesh jump were resolved to 1e-12 m/s and held
+     * msbdf to 2 us steps: measured, 2.1x the steps (docs/model.md). */
+    double scale[STATE_MAX];
+    const double radius[DOF] = {1, 1, 1, m->R1, m->R1, m->R2, m->R3, m->R4, m->R4};
+    for (int i = 0; i < DOF; i++) {
+        scale[i] = 1 / radius[i];
+        scale[DOF + i] = PI * c->fs / radius[i];
+    }
+    gsl_odeiv2_control *control = d ? gsl_odeiv2_control_scaled_new(c->atol, c->rtol, 1, 0, scale, sys.dimension) : NULL;
+    if (!control) {
+        if (d)
+            gsl_odeiv2_driver_free(d);
         signal_set_free(out);
         return gs_fail(e, "out of memory for the %s solver", r->solver);
     }
+    gsl_odeiv2_control_free(d->c);
+    d->c = control;
+    gsl_odeiv2_control_set_driver(d->c, d);
+
     double t0 = now(), last_report = t0, t = 0, h = 1e-7;
     long apart[2] = {0, 0};
     int rc = GS_OK;
     aa_filter aa[3];
-    double acc_prev[3], v_prev[3], beta1, beta3, omega1;
+    /* the state and its derivative at the start of the present step, for
+     * the samples inside it (cubic Hermite: O(h^4) with h of a few us) */
+    double y0[STATE_MAX], f0[STATE_MAX], f1[STATE_MAX];
+    double beta1, beta3, omega1;
     int pairs1 = 0, pairs2 = 0;
     {
         gearbox_eval o;
@@ -138,131 +161,155 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
             mesh_eval_at(m->k1, beta1, &pairs1);
             mesh_eval_at(m->k2, beta3, &pairs2);
         }
-        for (int i = 0; i < 3; i++) {
+        for (int i = 0; i < 3; i++)
             aa_filter_init(&aa[i], m->aa_order, m->aa_wc, y[DOF + Y1 + i]);
-            acc_prev[i] = o.acc[Y1 + i];
-            v_prev[i] = y[DOF + Y1 + i];
+        for (int i = 0; i < DOF; i++) {
+            f0[i] = y[DOF + i];
+            f0[DOF + i] = o.acc[i];
         }
+        if (m->drive_speed)
+            f0[TM] = 0;
     }
+    size_t next = 1;          /* the next sample */
     if (first == 0)
         record(m, 0, y, aa, out, apart);
-    for (size_t k = 1; k < total && rc == GS_OK; k++) {
-        const double ts = k / c->fs;
-        long steps_before = r->steps;
-        while (t < ts) {
-            /* a stepper held to tiny steps (an explicit one on this stiff
-             * model takes ~2.5 ns) would take hours: say so instead */
-            if (r->steps - steps_before > MAX_STEPS_PER_SAMPLE) {
-                rc = gs_fail(e, "solver %s failed at t = %.6g s: more than %d steps in one sample "
-                             "interval, its step down to %.3g s (tolerances too tight, or the model "
-                             "too stiff for this solver)", r->solver, t, MAX_STEPS_PER_SAMPLE, h);
-                break;
+    long steps_at_sample = 0;
+    while (t < c->duration) {
+        /* a stepper held to tiny steps (an explicit one on this stiff
+         * model takes ~2.5 ns) would take hours: say so instead */
+        if (r->steps - steps_at_sample > MAX_STEPS_PER_SAMPLE) {
+            rc = gs_fail(e, "solver %s failed at t = %.6g s: more than %d steps in one sample "
+                         "interval, its step down to %.3g s (tolerances too tight, or the model "
+                         "too stiff for this solver)", r->solver, t, MAX_STEPS_PER_SAMPLE, h);
+            break;
+        }
+        /* The stiffness jumps where a pair enters or leaves.  An implicit
+         * step that ends past a jump takes the new right-hand side for
+         * the whole step and is rejected down to ~1e-14 s (measured: 150
+         * rejections per jump).  So: approach to 0.1 us short of the
+         * predicted jump (the prediction assumes the present speed and
+         * is late or early by up to ~1e-7 s from 50 us away), land 10 ps
+         * short of it from there (exact to ~1e-12 s), hop across it by an
+         * explicit Euler step of ~20 ps (its error, the force jump over
+         * M times 20 ps, is ~1e-8 of the velocities), and restart the
+         * multistep method on the far side. */
+        double stop = c->duration, t_before = t;
+        memcpy(y0, y, sys.dimension * sizeof *y);
+        int status = GSL_SUCCESS;
+        double dt = INFINITY;
+        if (!m->constant_stiffness && omega1 > 0) {
+            /* (a pinion turning backwards, as at a few rpm in a start
+             * transient, has no jump ahead that this could predict) */
+            double w3 = omega1 * m->z1 / m->z2;
+            dt = fmin(mesh_next_jump(m->k1, beta1) / omega1, mesh_next_jump(m->k2, beta3) / w3);
+            if (!(dt >= 0))
+                dt = INFINITY;
+        }
+        if (dt < 2e-11 && t + dt + 1e-11 < stop) {
+            double hop = dt + 1e-11;
+            for (size_t i = 0; i < sys.dimension; i++)
+                y[i] += hop * f0[i];
+            t += hop;
+        } else {
+            if (dt < INFINITY) {
+                double margin = fmax(1e-7, 1e-3 * dt);
+                double tj = dt > 2 * margin ? t + dt - margin : t + dt - 1e-11;
+                if (tj < stop && tj > t)
+                    stop = tj;
             }
-            /* The stiffness jumps where a pair enters or leaves.  An implicit
-             * step that ends past a jump takes the new right-hand side for
-             * the whole step and is rejected down to ~1e-14 s (measured: 150
-             * rejections per jump).  So: approach to 0.1 us short of the
-             * predicted jump (the prediction assumes the present speed and
-             * is late or early by up to ~1e-7 s from 50 us away), land 10 ps
-             * short of it from there (exact to ~1e-12 s), hop across it by an
-             * explicit Euler step of ~20 ps (its error, the force jump over
-             * M times 20 ps, is ~1e-8 of the velocities), and restart the
-             * multistep method on the far side. */
-            double stop = ts, t_before = t;
-            int status = GSL_SUCCESS;
-            double dt = INFINITY;
-            if (!m->constant_stiffness && omega1 > 0) {
-                /* (a pinion turning backwards, as at a few rpm in a start
-                 * transient, has no jump ahead that this could predict) */
-                double w3 = omega1 * m->z1 / m->z2;
-                dt = fmin(mesh_next_jump(m->k1, beta1) / omega1, mesh_next_jump(m->k2, beta3) / w3);
-                if (!(dt >= 0))
-                    dt = INFINITY;
-            }
-            if (dt < 2e-11 && t + dt + 1e-11 < ts) {
-                double f[STATE_MAX], hop = dt + 1e-11;
+            status = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &sys, &t, stop, &h, y);
+            /* Any other discontinuity (an impact: the damping term makes
+             * the contact force jump when the teeth meet) collapses the
+             * step the same way: hop across it the same way (from the
+             * state the step reached, so its derivative is evaluated). */
+            if (status == GSL_SUCCESS && h < 1e-12 && t + 2e-11 < c->duration) {
+                double f[STATE_MAX];
                 gearbox_rhs(t, y, f, (void *)m);
                 for (size_t i = 0; i < sys.dimension; i++)
-                    y[i] += hop * f[i];
-                t += hop;
-            } else {
-                if (dt < INFINITY) {
-                    double margin = fmax(1e-7, 1e-3 * dt);
-                    double tj = dt > 2 * margin ? t + dt - margin : t + dt - 1e-11;
-                    if (tj < stop && tj > t)
-                        stop = tj;
-                }
-                status = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &sys, &t, stop, &h, y);
-                /* Any other discontinuity (an impact: the damping term makes
-                 * the contact force jump when the teeth meet) collapses the
-                 * step the same way: hop across it the same way. */
-                if (status == GSL_SUCCESS && h < 1e-12 && t + 2e-11 < ts) {
-                    double f[STATE_MAX];
-                    gearbox_rhs(t, y, f, (void *)m);
-                    for (size_t i = 0; i < sys.dimension; i++)
-                        y[i] += 2e-11 * f[i];
-                    t += 2e-11;
-                    gsl_odeiv2_driver_reset(d);
-                    h = 1e-9;
-                    r->hops++;
-                }
-            }
-            if (status == GSL_SUCCESS && t > t_before) {
-                gearbox_eval o;
-                gearbox_evaluate(m, t, y, &o);
-                beta1 = o.beta1;
-                beta3 = o.beta3;
-                omega1 = o.omega1;
-                int p1 = pairs1, p2 = pairs2;
-                if (!m->constant_stiffness) {
-                    mesh_eval_at(m->k1, beta1, &pairs1);
-                    mesh_eval_at(m->k2, beta3, &pairs2);
-                }
-                if (pairs1 != p1 || pairs2 != p2) {
-                    gsl_odeiv2_driver_reset(d);
-                    h = fmin(h, 1e-6);
-                    r->restarts++;
-                }
-                for (int i = 0; i < 3; i++) {
-                    aa_filter_step(&aa[i], t - t_before, v_prev[i], acc_prev[i], y[DOF + Y1 + i],
-                                   o.acc[Y1 + i]);
-                    v_prev[i] = y[DOF + Y1 + i];
-                    acc_prev[i] = o.acc[Y1 + i];
-                }
-            }
-            r->steps++;
-            if (status != GSL_SUCCESS || !isfinite(y[T1]) || !isfinite(y[Y1])) {
-                rc = gs_fail(e, "solver %s failed at t = %.6g s: %s", r->solver, t,
-                             status != GSL_SUCCESS ? gsl_strerror(status) : "the state is not finite");
-                break;
-            }
-            if (h < 1e-15 * fmax(t, 1e-3)) {
-                rc = gs_fail(e, "solver %s failed at t = %.6g s: its step fell to %.3g s", r->solver, t, h);
-                break;
-            }
-            if (c->interrupt && *c->interrupt) {
-                r->partial = 1;
-                break;
-            }
-            if ((r->steps & 255) == 0 && c->progress) {
-                double w = now();
-                if (w - last_report > 0.2) {
-                    last_report = w;
-                    c->progress(c->progress_arg, t, c->duration);
-                }
+                    y[i] += 2e-11 * f[i];
+                t += 2e-11;
+                gsl_odeiv2_driver_reset(d);
+                h = 1e-9;
+                r->hops++;
             }
         }
-        if (rc != GS_OK || r->partial)
-            break;
-        if (k >= first)
-            record(m, ts, y, aa, out, apart);
-    }
-    /* the samples end one interval before the duration: finish the span */
-    while (rc == GS_OK && !r->partial && t < c->duration) {
-        int status = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &sys, &t, c->duration, &h, y);
+        if (status == GSL_SUCCESS && t > t_before) {
+            gearbox_eval o;
+            gearbox_evaluate(m, t, y, &o);
+            for (int i = 0; i < DOF; i++) {
+                f1[i] = y[DOF + i];
+                f1[DOF + i] = o.acc[i];
+            }
+            if (m->drive_speed)
+                f1[TM] = 0;
+            /* the samples this step passed, and the filters through them */
+            double tf = t_before, vf[3], af[3];
+            for (int i = 0; i < 3; i++) {
+                vf[i] = y0[DOF + Y1 + i];
+                af[i] = f0[DOF + Y1 + i];
+            }
+            const double hs = t - t_before;
+            while (next < total && next / c->fs <= t) {
+                const double ts = next / c->fs, u = (ts - t_before) / hs;
+                const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+                const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+                const double g0 = 6 * u * (u - 1) / hs, g10 = (1 - u) * (1 - 3 * u), g11 = u * (3 * u - 2);
+                double ys[STATE_MAX];
+                for (size_t i = 0; i < sys.dimension; i++)
+                    ys[i] = h00 * y0[i] + h10 * hs * f0[i] + h01 * y[i] + h11 * hs * f1[i];
+                for (int i = 0; i < 3; i++) {
+                    const size_t j = DOF + Y1 + i;
+                    double a_s = g0 * (y0[j] - y[j]) + g10 * f0[j] + g11 * f1[j];
+                    if (ts > tf)
+                        aa_filter_step(&aa[i], ts - tf, vf[i], af[i], ys[j], a_s);
+                    vf[i] = ys[j];
+                    af[i] = a_s;
+                }
+                tf = ts;
+                if (next >= first)
+                    record(m, ts, ys, aa, out, apart);
+                next++;
+                steps_at_sample = r->steps;
+            }
+            if (t > tf)
+                for (int i = 0; i < 3; i++)
+                    aa_filter_step(&aa[i], t - tf, vf[i], af[i], y[DOF + Y1 + i], f1[DOF + Y1 + i]);
+            memcpy(f0, f1, sys.dimension * sizeof *f1);
+            beta1 = o.beta1;
+            beta3 = o.beta3;
+            omega1 = o.omega1;
+            int p1 = pairs1, p2 = pairs2;
+            if (!m->constant_stiffness) {
+                mesh_eval_at(m->k1, beta1, &pairs1);
+                mesh_eval_at(m->k2, beta3, &pairs2);
+            }
+            if (pairs1 != p1 || pairs2 != p2) {
+                gsl_odeiv2_driver_reset(d);
+                h = fmin(h, 1e-6);
+                r->restarts++;
+            }
+        }
         r->steps++;
-        if (status != GSL_SUCCESS)
-            rc = gs_fail(e, "solver %s failed at t = %.6g s: %s", r->solver, t, gsl_strerror(status));
+        if (status != GSL_SUCCESS || !isfinite(y[T1]) || !isfinite(y[Y1])) {
+            rc = gs_fail(e, "solver %s failed at t = %.6g s: %s", r->solver, t,
+                         status != GSL_SUCCESS ? gsl_strerror(status) : "the state is not finite");
+            break;
+        }
+        if (h < 1e-15 * fmax(t, 1e-3)) {
+            rc = gs_fail(e, "solver %s failed at t = %.6g s: its step fell to %.3g s", r->solver, t, h);
+            break;
+        }
+        if (c->interrupt && *c->interrupt) {
+            r->partial = 1;
+            break;
+        }
+        if ((r->steps & 255) == 0 && c->progress) {
+            double w = now();
+            if (w - last_report > 0.2) {
+                last_report = w;
+                c->progress(c->progress_arg, t, c->duration);
+            }
+        }
     }
     gsl_odeiv2_driver_free(d);
     r->wall = now() - t0;
