@@ -14,7 +14,8 @@ for ecc in 0 100; do
     echo "$wall" > "$tmp/wall$ecc"
 done
 span=0.2
-./gearscope -c "run duration=${span}s; export signals file=$tmp/c.csv signals=ay1_raw,dte1" > /dev/null
+# ay1_raw amplifies velocity errors by c_y/M = 2e7 1/s: resolve them (docs/model.md)
+./gearscope -c "set atol 1e-16; run duration=${span}s; export signals file=$tmp/c.csv signals=ay1_raw,dte1" > /dev/null
 t0=$(date +%s.%N)
 $py bench/twin_gearbox.py duration=${span}s momentum=zero --out "$tmp/py.csv" > "$tmp/py.log" || exit 1
 t1=$(date +%s.%N)
@@ -22,7 +23,7 @@ twin=$(echo "$t1 - $t0" | bc -l)
 c=$(cat "$tmp/wall0")
 echo "python twin, ecc 0 um: ${span} s simulated in $(printf '%.1f' "$twin") s wall"
 echo "per simulated second: gearscope $(echo "$c / 10" | bc -l | xargs printf '%.2f') s, twin $(echo "$twin / $span" | bc -l | xargs printf '%.1f') s; gearscope is $(echo "($twin / $span) / ($c / 10)" | bc -l | xargs printf '%.0f')x faster (target 50x)"
-echo "target: the 10 s run in at most 10 s wall: $(printf '%.1f' "$c") s"
+echo "target: the 10 s run in at most 10 s wall: $(printf '%.1f' "$c") s at ecc 0, $(printf '%.1f' "$(cat "$tmp/wall100")") s at 100 um"
 echo "== independent check: the twin's spectra against gearscope's (0.05 s settle skipped)"
 $py bench/compare_peaks.py "$tmp/c.csv" "$tmp/py.csv" dte1 0.05
 $py bench/compare_peaks.py "$tmp/c.csv" "$tmp/py.csv" ay1_raw 0.05
