@@ -76,6 +76,13 @@ int cmd_options(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv,
 int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv);
 int export_signals(gs_ctx *ctx, int argc, lex_word *argv);
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv);
+int export_spectrum(gs_ctx *ctx, int argc, lex_word *argv);
+int export_peaks(gs_ctx *ctx, int argc, lex_word *argv);
+int export_stft(gs_ctx *ctx, int argc, lex_word *argv);
+int export_waterfall(gs_ctx *ctx, int argc, lex_word *argv);
+int export_rpmmap(gs_ctx *ctx, int argc, lex_word *argv);
+int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv);
+int export_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv);
 
 /* The full description of one parameter (show NAME, help NAME). */
 void show_param_details(gs_ctx *ctx, int id);
@@ -83,6 +90,7 @@ void show_param_details(gs_ctx *ctx, int id);
 /* The family entries, defined next to their handlers. */
 extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
-    cmd_run, cmd_signals, cmd_modes;
+    cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
+    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import;
 
 #endif

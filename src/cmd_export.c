@@ -23,6 +23,13 @@ static const struct {
     {"stiffness", export_stiffness},
     {"signals", export_signals},
     {"campbell", export_campbell},
+    {"spectrum", export_spectrum},
+    {"peaks", export_peaks},
+    {"stft", export_stft},
+    {"waterfall", export_waterfall},
+    {"rpmmap", export_rpmmap},
+    {"ordermap", export_ordermap},
+    {"orderspectrum", export_orderspectrum},
 };
 
 static int do_export(gs_ctx *ctx, int argc, lex_word *argv)
@@ -32,7 +39,7 @@ static int do_export(gs_ctx *ctx, int argc, lex_word *argv)
         for (size_t i = 0; i < n; i++)
             if (!strcmp(argv[0].text, exporters[i].what))
                 return exporters[i].run(ctx, argc - 1, argv + 1);
-    char list[128] = "";
+    char list[256] = "";
     for (size_t i = 0; i < n; i++) {
         strcat(list, i ? ", " : "");
         strcat(list, exporters[i].what);

@@ -93,6 +93,20 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
                 sg->fs, sg->v[S_T][0], sg->v[S_T][sg->n - 1], sg->solver,
                 sg->partial ? ", partial (stopped)" : "",
                 params_equal(&s->run_base, &s->params) ? "" : "; the parameters changed since");
+    if (s->imported.ncols)
+        fprintf(ctx->out, "imported  %zu signals of %zu samples from %s\n", s->imported.ncols,
+                s->imported.n, s->imported.path);
+    const analysis_views *v = &s->views;
+    const struct { const char *what; const view_meta *m; } views[] = {
+        {"spectrum", &v->spec_m}, {"peaks", &v->peaks_m}, {"stft", &v->stft_m},
+        {"waterfall", &v->wf_m}, {"rpmmap", &v->rpmmap_m}, {"ordermap", &v->ordermap_m},
+        {"orderspectrum", &v->orderspec_m},
+    };
+    for (size_t i = 0; i < sizeof views / sizeof views[0]; i++)
+        if (views[i].m->valid)
+            fprintf(ctx->out, "%-9s %s of %s over %.6g .. %.6g%s\n", views[i].what, views[i].m->command,
+                    views[i].m->signal, views[i].m->from, views[i].m->to,
+                    views[i].m->serial == s->signals_serial ? "" : " (of earlier signals: recompute it)");
     return GS_OK;
 }
 

@@ -110,6 +110,7 @@ static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
     s->signals = sig;
     s->run_params = p;
     s->run_base = s->params;
+    s->signals_serial++;
 
     if (r.why[0])
         fprintf(ctx->out, "solver: %s chosen by auto, %s\n", r.solver, r.why);
@@ -145,39 +146,58 @@ const command_def cmd_run = {
     0,
 };
 
+static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
+                              const char *meaning)
+{
+    double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        sum += x[k];
+        sq += x[k] * x[k];
+        lo = fmin(lo, x[k]);
+        hi = fmax(hi, x[k]);
+    }
+    fprintf(ctx->out, "%-8s %-6s %14.6g %14.6g %14.6g %14.6g  %s\n", name, unit[0] ? unit : "-",
+            sum / (double)n, sqrt(sq / (double)n), lo, hi, meaning);
+}
+
 static int do_signals(gs_ctx *ctx, int argc, lex_word *argv)
 {
     (void)argc;
     (void)argv;
     const signal_set *sg = &ctx->session->signals;
-    if (sg->n == 0)
-        return cmd_fail(ctx, "no signals yet: run the model first (run)");
-    fprintf(ctx->out, "%zu samples at %g Hz from t = %.6g s%s; solver %s\n", sg->n, sg->fs,
-            sg->v[S_T][0], sg->partial ? " (partial: the run was stopped)" : "", sg->solver);
-    fprintf(ctx->out, "%-8s %-6s %14s %14s %14s %14s  %s\n", "signal", "unit", "mean", "rms", "min",
-            "max", "meaning");
-    for (int i = 0; i < S_COUNT; i++) {
-        double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY;
-        for (size_t k = 0; k < sg->n; k++) {
-            double x = sg->v[i][k];
-            sum += x;
-            sq += x * x;
-            lo = fmin(lo, x);
-            hi = fmax(hi, x);
-        }
-        fprintf(ctx->out, "%-8s %-6s %14.6g %14.6g %14.6g %14.6g  %s\n", signal_name(i), signal_unit(i),
-                sum / sg->n, sqrt(sq / sg->n), lo, hi, signal_help(i));
+    const imported_set *im = &ctx->session->imported;
+    if (sg->n == 0 && im->ncols == 0)
+        return cmd_fail(ctx, "no signals yet: run the model (run) or import a file (import)");
+    if (sg->n) {
+        fprintf(ctx->out, "%zu samples at %g Hz from t = %.6g s%s; solver %s\n", sg->n, sg->fs,
+                sg->v[S_T][0], sg->partial ? " (partial: the run was stopped)" : "", sg->solver);
+        fprintf(ctx->out, "%-8s %-6s %14s %14s %14s %14s  %s\n", "signal", "unit", "mean", "rms", "min",
+                "max", "meaning");
+        for (int i = 0; i < S_COUNT; i++)
+            signal_stats_line(ctx, signal_name(i), signal_unit(i), sg->v[i], sg->n, signal_help(i));
+    }
+    if (im->ncols) {
+        if (im->fs > 0)
+            fprintf(ctx->out, "imported: %zu samples at %.9g Hz from %s\n", im->n, im->fs, im->path);
+        else
+            fprintf(ctx->out, "imported: %zu samples, no sampling rate (cycles/sample), from %s\n", im->n,
+                    im->path);
+        fprintf(ctx->out, "%-8s %-6s %14s %14s %14s %14s  %s\n", "signal", "unit", "mean", "rms", "min",
+                "max", "meaning");
+        for (size_t i = 0; i < im->ncols; i++)
+            signal_stats_line(ctx, im->names[i], im->units[i], im->col[i], im->n, "imported");
     }
     return GS_OK;
 }
 
 const command_def cmd_signals = {
     "signals", do_signals, "signals",
-    "list the last run's signals with units, length and statistics",
+    "list the last run's and the imported signals with units, length and statistics",
     "Lists every signal of the last run with its unit, mean, rms, minimum,\n"
     "maximum and meaning.  ay1 ay2 ay3 are the lateral accelerations through\n"
     "the anti-aliasing filter (aa_order, aa_cutoff); ay1_raw etc. are the\n"
-    "model's values at the sample instants, aliased.",
+    "model's values at the sample instants, aliased.  Imported signals\n"
+    "(import) follow, with their own rate or none.",
     COMPLETE_NONE,
     1,
 };

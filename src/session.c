@@ -24,6 +24,8 @@ void session_free(gs_session *s)
 {
     stiffness_cache_free(&s->stiffness);
     signal_set_free(&s->signals);
+    imported_free(&s->imported);
+    views_free(&s->views);
 }
 
 static int unknown_param(const char *name, gs_err *e)

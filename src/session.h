@@ -16,6 +16,7 @@
 #include "gearbox.h"
 #include "params.h"
 #include "signals.h"
+#include "views.h"
 
 #define SESSION_MAGIC "# gearscope session"
 
@@ -28,6 +29,9 @@ typedef struct gs_session {
     signal_set signals;         /* the last run's signals (n = 0: none) */
     gs_params run_params;       /* the parameters that run used (with its options) */
     gs_params run_base;         /* the session's parameters when it ran */
+    unsigned signals_serial;    /* counts runs and imports: views name theirs */
+    imported_set imported;      /* signals read from a file (import) */
+    analysis_views views;       /* the last spectrum, peaks, maps */
 } gs_session;
 
 void session_init(gs_session *s);

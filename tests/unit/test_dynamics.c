@@ -122,7 +122,7 @@ static void static_load_path(void)
 }
 
 /* Amplitude spectrum (Hann, peak-scaled) of n samples at fs. */
-static double *spectrum(const double *x, size_t n)
+static double *hann_spectrum(const double *x, size_t n)
 {
     double *in = fftw_alloc_real(n);
     fftw_complex *out = fftw_alloc_complex(n / 2 + 1);
@@ -204,7 +204,7 @@ static void ring_down(void)
     }
     gsl_odeiv2_driver_free(d);
     check_true(ok, "ring-down integrates");
-    double *a = spectrum(x, n);
+    double *a = hann_spectrum(x, n);
     /* each damped mode below fs/2 shows as a local peak within 2 bins
      * (5 Hz) plus its damping's width, well above the spectrum around */
     for (int i = 0; i < md.n_damped; i++) {
@@ -296,7 +296,7 @@ static void smooth_stiffness(void)
     }
 }
 
-static void kinematics(void)
+static void kinematic_lines(void)
 {
     /* the ay1 spectrum of a healthy run is made of mesh-harmonic lines;
      * with ecc = 100 um sidebands at fm1 +- fr1 rise clearly above the
@@ -312,7 +312,7 @@ static void kinematics(void)
             check_true(0, "kinematics run");
             return;
         }
-        double *a = spectrum(sg.v[S_AY1], sg.n);
+        double *a = hann_spectrum(sg.v[S_AY1], sg.n);
         double fr1 = 1240 / 60.0, fm1 = 30 * fr1;
         line[c] = amp_near(a, sg.n, sg.fs, fm1, 3);
         side[c][0] = amp_near(a, sg.n, sg.fs, fm1 - fr1, 3);
@@ -377,5 +377,5 @@ void test_dynamics(void)
     energy_conservation();
     static_load_path();
     ring_down();
-    kinematics();
+    kinematic_lines();
 }

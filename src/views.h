@@ -1,0 +1,66 @@
+/* views.h - what the analysis commands computed last, kept in the session
+ * for peaks, export and plot; and the signals imported from files.
+ *
+ * Each view carries what made it (signal, unit, span, display choices,
+ * the command line) and the serial of the signals it was computed from,
+ * so a view of an older run is reported as such, never passed off as the
+ * current one.  Plain data: the commands fill it, views_free frees it. */
+#ifndef VIEWS_H
+#define VIEWS_H
+
+#include "analysis.h"
+
+typedef struct view_meta {
+    int valid;
+    char signal[32];
+    char unit[24];          /* the signal's unit ("" when it has none) */
+    int per_sample;         /* no sampling rate known: frequencies in cycles/sample */
+    int from_run;           /* a run's signal (else imported) */
+    double from, to;        /* the span analysed, s (samples when per_sample) */
+    int db;                 /* display in dB ... */
+    double ref;             /* ... re this value (in the signal's unit) */
+    double rpm_lo, rpm_hi, rpm_mean;   /* the speed over the span; 0 when unknown */
+    unsigned serial;        /* of the signals it came from */
+    char command[512];
+} view_meta;
+
+typedef struct analysis_views {
+    view_meta spec_m;
+    spectrum spec;
+    view_meta peaks_m;
+    spectral_peak *peaks;
+    size_t npeaks;
+    int labelled;
+    kinematics kin;
+    double tol;             /* the labels' tolerance, Hz */
+    view_meta stft_m;
+    tf_map stft;
+    view_meta wf_m;
+    tf_map wf;
+    int wf_rpm;             /* slices against rpm, not time */
+    view_meta rpmmap_m;
+    tf_map rpmmap;
+    int rpmmap_bins;
+    view_meta ordermap_m;
+    tf_map ordermap;
+    view_meta orderspec_m;
+    spectrum orderspec;
+} analysis_views;
+
+void views_free(analysis_views *v);
+
+#define IMPORT_COLS_MAX 16
+
+typedef struct imported_set {
+    size_t n, ncols;
+    double fs;              /* 0: not known (the file had no time column, none was given) */
+    double rpm;             /* the constant speed given at import, 0 when none */
+    char names[IMPORT_COLS_MAX][32];
+    char units[IMPORT_COLS_MAX][24];
+    double *col[IMPORT_COLS_MAX];
+    char path[1024];
+} imported_set;
+
+void imported_free(imported_set *s);
+
+#endif
