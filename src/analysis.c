@@ -195,7 +195,7 @@ static void finish_scale(double *q, size_t nbins, size_t nfft, spectrum_scale sc
 static int check_opts(size_t n, size_t nfft, const spectrum_opts *o, gs_err *e)
 {
     if (n < 2)
-        return gs_fail(e, "the signal has %zu samples; a spectrum needs at least 2", n);
+        return gs_fail(e, "the signal has %zu sample%s; a spectrum needs at least 2", n, n == 1 ? "" : "s");
     if (nfft < 2)
         return gs_fail(e, "nfft must be at least 2, got %zu", nfft);
     if (nfft > n)
@@ -354,13 +354,13 @@ void speed_trend_range(const double *rpm, size_t n, double *lo, double *hi)
 }
 
 /* A speed whose trend varies by less than 2 % of its mean makes no map. */
-static int check_speed_varies(const double *rpm, size_t n, const char *what, gs_err *e)
+static int check_speed_varies(const double *rpm, size_t n, gs_err *e)
 {
     double lo, hi;
     speed_trend_range(rpm, n, &lo, &hi);
     if (!(hi - lo > 0.02 * fabs(0.5 * (hi + lo))))
-        return gs_fail(e, "%s needs a run-up or coast-down: the speed stays within %.6g .. %.6g rpm "
-                       "(run runup=RPM0:RPM1)", what, lo, hi);
+        return gs_fail(e, "this needs a run-up or coast-down, and the speed stays within %.6g .. %.6g rpm "
+                       "(run runup=RPM0:RPM1)", lo, hi);
     return GS_OK;
 }
 
@@ -373,7 +373,7 @@ int waterfall_compute(const double *x, size_t n, double fs, double t0, const dou
         return GS_ERR;
     if (slices < 2)
         return gs_fail(e, "a waterfall needs at least 2 slices, got %zu", slices);
-    if (rpm && check_speed_varies(rpm, n, "a waterfall against rpm", e) != GS_OK)
+    if (rpm && check_speed_varies(rpm, n, e) != GS_OK)
         return GS_ERR;
     segmenter g;
     if (segmenter_init(&g, nfft, fs, o, e) != GS_OK)
@@ -417,7 +417,7 @@ int rpmmap_compute(const double *x, const double *rpm, size_t n, double fs, cons
                    rpmmap_mode mode, double binwidth, tf_map *out, gs_err *e)
 {
     memset(out, 0, sizeof *out);
-    if (check_speed_varies(rpm, n, "rpmmap", e) != GS_OK)
+    if (check_speed_varies(rpm, n, e) != GS_OK)
         return GS_ERR;
     tf_map f;
     if (stft_compute(x, n, fs, 0, o, &f, e) != GS_OK)
@@ -746,6 +746,7 @@ void kinematics_at(double rpm1, int z1, int z2, int z3, int z4, kinematics *k)
 }
 
 typedef struct label_cand {
+    double freq;            /* the source's kinematic frequency */
     int complexity;
     int order;              /* generation order, for equal complexity */
     char name[32];
@@ -769,10 +770,11 @@ static void multiple(char *buf, size_t n, int k, const char *what)
 
 #define CANDS_MAX 16
 
-static void add_cand(label_cand *c, int *nc, int complexity, const char *name)
+static void add_cand(label_cand *c, int *nc, double freq, int complexity, const char *name)
 {
     if (*nc >= CANDS_MAX)
         return;
+    c[*nc].freq = freq;
     c[*nc].complexity = complexity;
     c[*nc].order = *nc;
     snprintf(c[*nc].name, sizeof c[*nc].name, "%s", name);
@@ -794,7 +796,7 @@ void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol)
             for (int h = 1; h <= 5; h++)
                 if (fabs(f - h * k->fr[j]) <= tol) {
                     multiple(name, sizeof name, h, fr_names[j]);
-                    add_cand(c, &nc, h, name);
+                    add_cand(c, &nc, h * k->fr[j], h, name);
                 }
         for (int m = 0; m < 2; m++) {
             int hmax = (int)floor((f + 3 * k->fr[mesh_shafts[m][0]] + tol) / k->fm[m]);
@@ -802,7 +804,7 @@ void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol)
                 double fh = h * k->fm[m];
                 multiple(base, sizeof base, h, fm_names[m]);
                 if (fabs(f - fh) <= tol)
-                    add_cand(c, &nc, h, base);
+                    add_cand(c, &nc, fh, h, base);
                 for (int s = 0; s < 2; s++) {
                     int j = mesh_shafts[m][s];
                     for (int q = 1; q <= 3; q++)
@@ -810,7 +812,7 @@ void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol)
                             if (fabs(f - (fh + sign * q * k->fr[j])) <= tol) {
                                 multiple(side, sizeof side, q, fr_names[j]);
                                 snprintf(name, sizeof name, "%s%c%s", base, sign > 0 ? '+' : '-', side);
-                                add_cand(c, &nc, h + q + 1, name);
+                                add_cand(c, &nc, fh + sign * q * k->fr[j], h + q + 1, name);
                             }
                 }
             }
@@ -818,8 +820,15 @@ void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol)
         qsort(c, (size_t)nc, sizeof *c, cand_cmp);
         p[i].label[0] = 0;
         size_t used = 0;
-        for (int j = 0; j < nc && j < 4; j++) {
-            int w = snprintf(p[i].label + used, sizeof p[i].label - used, "%s%s", j ? "=" : "", c[j].name);
+        /* the simplest source that fits, and those at exactly its
+         * frequency (coincidences of the train, fm1 = 3 fm2); others that
+         * only fall within the tolerance are not told apart by this
+         * resolution, and the simplest stands for them */
+        for (int j = 0, named = 0; j < nc && named < 4; j++) {
+            if (fabs(c[j].freq - c[0].freq) > 1e-9 * c[0].freq)
+                continue;
+            int w = snprintf(p[i].label + used, sizeof p[i].label - used, "%s%s", named++ ? "=" : "",
+                             c[j].name);
             if (w < 0 || (size_t)w >= sizeof p[i].label - used)
                 break;
             used += (size_t)w;

@@ -96,12 +96,13 @@ int rpmmap_compute(const double *x, const double *rpm, size_t n, double fs, cons
 /* Computed order tracking: x resampled at constant increments of the shaft
  * angle, which is the integral of rpm/60.  The angle rate is chosen so that
  * its Nyquist order, at the lowest speed, lies at or above fs/2: no
- * frequency the signal holds folds over (the resampling is by cubic
- * interpolation, after the signal was already band-limited by the
- * measurement's anti-aliasing filter).  When max_order > 0 the angle
- * signal is then low-passed at max_order (windowed-sinc FIR, zero phase)
- * and decimated to about 2.56 samples per order.  Fails when the speed
- * is not positive throughout. */
+ * frequency the signal holds folds over (the resampling is by a 20-tap
+ * Kaiser-windowed sinc, flat within ~1e-3 up to 0.3 fs, where the
+ * measurement's anti-aliasing filter already ends the band).  When
+ * max_order > 0 the angle signal is then low-passed by a zero-phase
+ * windowed-sinc FIR, flat (1e-4) up to max_order and about -80 dB where
+ * an order would fold below it, and decimated to about 2.56 samples per
+ * order.  Fails when the speed is not positive throughout. */
 typedef struct order_signal {
     size_t n;
     double spr;             /* samples per revolution */
@@ -141,8 +142,10 @@ void kinematics_at(double rpm1, int z1, int z2, int z3, int z4, kinematics *k);
 
 /* Label every peak within tol (Hz) of a kinematic source: shaft harmonics
  * n fr_j (n <= 5), mesh harmonics n fm_i, and their sidebands
- * n fm_i +- m fr_j (m <= 3, fr_j a shaft of that mesh); every source that
- * fits is named, simplest first, joined by '=' ("fm1=3fm2"). */
+ * n fm_i +- m fr_j (m <= 3, fr_j a shaft of that mesh).  The label is the
+ * simplest source that fits (lowest n + m), followed by every other source
+ * at exactly its frequency, joined by '=' ("fm1=3fm2"); sources that only
+ * fall within tol of the peak are not told apart at this resolution. */
 void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol);
 
 /* Free the kept FFTW plans. */

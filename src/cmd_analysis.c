@@ -273,6 +273,8 @@ static void meta_fill(gs_ctx *ctx, view_meta *m, const signal_view *sv, double f
     m->db = o->db;
     m->ref = o->ref;
     m->serial = ctx->session->signals_serial;
+    if (!sv->from_run)
+        str_copy(m->origin, ctx->session->imported.path, sizeof m->origin);
     csv_command_line(m->command, sizeof m->command, cmd, argc, argv);
 }
 
@@ -474,8 +476,9 @@ const command_def cmd_peaks = {
     "Labels come from the gear train at the run's mean speed over the span:\n"
     "fr1 fr2 fr3 (shafts, up to 5 fr), fm1 fm2 (meshes) and their harmonics,\n"
     "and sidebands n fm +- m fr (m up to 3, fr a shaft of that mesh), within\n"
-    "one bin; every source that fits is named, simplest first, joined by '='\n"
-    "(with this train fm1 = 3 fm2: 'fm1=3fm2').  Output: one header line,\n"
+    "one bin: the simplest source that fits, then every source at exactly\n"
+    "its frequency, joined by '=' (with this train fm1 = 3 fm2: 'fm1=3fm2');\n"
+    "sources merely within the bin are not told apart.  Output: one header line,\n"
     "then freq amplitude unit label per peak ('-' when none fits), then the\n"
     "speed and tolerance the labels used.  A signal without a speed, or one\n"
     "whose speed varies by more than 1 % over the span, is listed unlabelled\n"
@@ -815,8 +818,9 @@ const command_def cmd_ordermap = {
     "Computed order tracking: the signal is resampled at constant increments\n"
     "of the pinion angle, the integral of rpm/60 over time, at an angle rate\n"
     "whose Nyquist order reaches fs/2 at the lowest speed (nothing the signal\n"
-    "holds folds over), by a 20-tap Kaiser-windowed sinc; then low-passed at\n"
-    "orders= (zero-phase FIR) and decimated to about 2.56 samples per order.\n"
+    "holds folds over), by a 20-tap Kaiser-windowed sinc; then low-passed by\n"
+    "a zero-phase FIR flat to orders= and decimated to about 2.56 samples per\n"
+    "order.\n"
     "orders= defaults to the highest order every speed of the span shows\n"
     "below fs/2.  Frames of 1/res revolutions (res= in orders, default 0.5)\n"
     "are transformed as by stft and placed at the speed at their centre.",
@@ -898,10 +902,13 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
     snprintf(head, sizeof head, "export %s", what);
     csv_command_line(command, sizeof command, head, argc, argv);
     gs_err e;
-    const gs_params *p = s->signals.n ? &s->run_params : &s->params;
-    if (csv_begin(d, s, p, command, view_params_shown,
-                  (int)(sizeof view_params_shown / sizeof view_params_shown[0]), &e) != GS_OK)
+    /* a run's signal: the parameters of that run; an imported one: its file */
+    if (csv_begin(d, s, &s->run_params, command, view_params_shown,
+                  m->from_run ? (int)(sizeof view_params_shown / sizeof view_params_shown[0]) : 0,
+                  &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
+    if (!m->from_run)
+        fprintf(d->f, "# imported: %s\n", m->origin);
     fprintf(d->f, "# view: %s\n", m->command);
     fprintf(d->f, "# signal: %s over %.9g .. %.9g %s%s\n", m->signal, m->from, m->to, time_unit(m),
             m->serial != s->signals_serial ? " (of earlier signals than the present ones)" : "");

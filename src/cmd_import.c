@@ -376,9 +376,12 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         double dt = (t[b.n - 1] - t[0]) / (double)(b.n - 1);
         for (size_t k = 1; k < b.n; k++)
             if (!(fabs(t[k] - t[k - 1] - dt) <= 1e-6 * fabs(dt) + 1e-12 * fabs(t[k]))) {
+                char name[32];
+                double step = t[k] - t[k - 1];
+                str_copy(name, b.names[i], sizeof name);
                 buf_free(&b);
                 return cmd_fail(ctx, "import: the time column '%s' is not evenly sampled (rows %zu and %zu "
-                                "are %.9g s apart, the mean step is %.9g s)", "t", k, k + 1, t[k] - t[k - 1], dt);
+                                "are %.9g s apart, the mean step is %.9g s)", name, k, k + 1, step, dt);
             }
         double tfs = 1 / dt;
         if (fs > 0 && fabs(tfs - fs) > 1e-6 * fs) {

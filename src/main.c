@@ -9,6 +9,7 @@
  * Exit status: 0 success, 1 a command failed, 2 usage error. */
 #define _POSIX_C_SOURCE 200809L
 #include "exec.h"
+#include "analysis.h"
 #include "shell.h"
 
 #include <errno.h>
@@ -107,12 +108,14 @@ int main(int argc, char **argv)
     ctx.out = stdout;
     shell_install_sigint();
 
+    int rc = 0;
     if (script || then_interactive) {
         const char *path = script ? script : then_interactive;
         FILE *f = fopen(path, "r");
         if (!f) {
             fprintf(stderr, "gearscope: cannot open '%s': %s\n", path, strerror(errno));
-            return 2;
+            rc = 2;
+            goto done;
         }
         if (script) {
             ctx.args.argc = argc - first_arg;
@@ -124,17 +127,24 @@ int main(int argc, char **argv)
         fclose(f);
         ctx.args.argc = 0;
         if (script || ctx.quit)
-            return ctx.failures ? 1 : 0;
+            goto done;
     } else if (commands) {
         exec_line(&ctx, commands);
-        return ctx.failures ? 1 : 0;
+        goto done;
     }
 
     if (isatty(STDIN_FILENO)) {
         ctx.failures = 0;
         shell_run(&ctx, quiet);
+        session_free(&session);
+        analysis_cleanup();
         return 0;
     }
     exec_stream(&ctx, stdin, "<stdin>");
-    return ctx.failures ? 1 : 0;
+done:
+    if (rc == 0)
+        rc = ctx.failures ? 1 : 0;
+    session_free(&session);
+    analysis_cleanup();
+    return rc;
 }

@@ -291,7 +291,7 @@ static void format_with(param_id id, const param_value *v, char *buf, size_t n, 
         /* fall through */
     case T_DBL:
         if (exact)
-            format_exact(a, sizeof a, v->num / f);
+            format_exact_scaled(a, sizeof a, v->num, f);
         else
             snprintf(a, sizeof a, "%g", v->num / f);
         snprintf(buf, n, "%s%s%s", a, d->unit[0] ? sep : "", d->unit);
@@ -302,8 +302,8 @@ static void format_with(param_id id, const param_value *v, char *buf, size_t n, 
             return;
         }
         if (exact) {
-            format_exact(a, sizeof a, v->lo / f);
-            format_exact(b, sizeof b, v->hi / f);
+            format_exact_scaled(a, sizeof a, v->lo, f);
+            format_exact_scaled(b, sizeof b, v->hi, f);
         } else {
             snprintf(a, sizeof a, "%g", v->lo / f);
             snprintf(b, sizeof b, "%g", v->hi / f);

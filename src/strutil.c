@@ -52,6 +52,19 @@ void str_copy(char *dst, const char *src, size_t n)
     dst[l] = '\0';
 }
 
+void format_exact_scaled(char *buf, size_t n, double si, double factor)
+{
+    /* a value is read as number x factor: find the shortest number that
+     * reads back as si (si / factor itself may not: 3000 rpm in rad/s
+     * divided back gives 3000.0000000000005) */
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, si / factor);
+        if (strtod(buf, NULL) * factor == si)
+            return;
+    }
+    format_exact(buf, n, si / factor);
+}
+
 void format_exact(char *buf, size_t n, double v)
 {
     for (int prec = 6; prec <= 17; prec++) {

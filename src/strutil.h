@@ -16,5 +16,8 @@ void str_copy(char *dst, const char *src, size_t n);
 
 /* Shortest decimal form of v that reads back as exactly v. */
 void format_exact(char *buf, size_t n, double v);
+/* Shortest decimal x with x * factor == si exactly (a value in a display
+ * unit that reads back as the SI value si). */
+void format_exact_scaled(char *buf, size_t n, double si, double factor);
 
 #endif

@@ -22,6 +22,7 @@ typedef struct view_meta {
     double rpm_lo, rpm_hi, rpm_mean;   /* the speed over the span; 0 when unknown */
     unsigned serial;        /* of the signals it came from */
     char command[512];
+    char origin[256];       /* an imported signal's file */
 } view_meta;
 
 typedef struct analysis_views {

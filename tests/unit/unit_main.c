@@ -12,8 +12,9 @@ void test_beam_reference(void);
 void test_gear(void);
 void test_literature(void);
 void test_dynamics(void);
+void test_analysis(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, NULL};
 
 int main(void)
 {
