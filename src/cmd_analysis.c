@@ -221,7 +221,7 @@ static int is_power(spectrum_scale s)
 }
 
 /* The unit of a value: "m/s^2", "(m/s^2)^2/Hz", or "dB re 1 m/s^2". */
-static void value_unit(char *buf, size_t n, const char *unit, spectrum_scale s, int db, double ref,
+void value_unit(char *buf, size_t n, const char *unit, spectrum_scale s, int db, double ref,
                        const char *xunit)
 {
     const char *u = unit[0] ? unit : "1";
@@ -241,7 +241,7 @@ static void value_unit(char *buf, size_t n, const char *unit, spectrum_scale s, 
         snprintf(buf, n, "%s", lin);
 }
 
-static double display_value(double v, spectrum_scale s, int db, double ref)
+double display_value(double v, spectrum_scale s, int db, double ref)
 {
     if (!db)
         return v;
@@ -291,12 +291,12 @@ static void speed_over(const signal_view *sv, size_t i0, size_t i1, view_meta *m
     }
 }
 
-static const char *freq_unit(const view_meta *m)
+const char *freq_unit(const view_meta *m)
 {
     return m->per_sample ? "cycles/sample" : "Hz";
 }
 
-static const char *time_unit(const view_meta *m)
+const char *time_unit(const view_meta *m)
 {
     return m->per_sample ? "samples" : "s";
 }
@@ -344,6 +344,7 @@ static int do_spectrum(gs_ctx *ctx, int argc, lex_word *argv)
         return cmd_fail(ctx, "spectrum: %s", e.msg);
     spectrum_free(&s->views.spec);
     s->views.spec = sp;
+    s->views.spec_count++;
     view_meta *m = &s->views.spec_m;
     meta_fill(ctx, m, &sv, from, to, &o, "spectrum", argc, argv);
     speed_over(&sv, i0, i1, m);
@@ -446,6 +447,7 @@ static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
     v->kin = kin;
     v->tol = tol;
     v->peaks_m = *sm;
+    v->peaks_of = v->spec_count;
     csv_command_line(v->peaks_m.command, sizeof v->peaks_m.command, "peaks", argc, argv);
     char unit[96];
     value_unit(unit, sizeof unit, sm->unit, sp->opts.scale, sm->db, sm->ref, freq_unit(sm));

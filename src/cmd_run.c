@@ -318,6 +318,46 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
  * linearised model (they do not depend on speed here: no gyroscopic or
  * speed-dependent terms) beside the excitation lines fr1, fr2, fr3, fm1,
  * fm2 and their harmonics, against the pinion speed. */
+int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_table *out)
+{
+    memset(out, 0, sizeof *out);
+    gs_session *s = ctx->session;
+    double lo = 0, hi = 1.5 * params_num(&s->params, P_SPEED);
+    if (!s->params.v[P_RUNUP].off)
+        hi = 1.2 * fmax(s->params.v[P_RUNUP].lo, s->params.v[P_RUNUP].hi);
+    gs_err e;
+    if (rpm_range) {
+        param_value v;
+        if (param_parse(P_RUNUP, rpm_range, &v, &e) != GS_OK || v.off)
+            return cmd_fail(ctx, "%s: rpm= takes LO:HI such as 0:3000rpm", cmd);
+        lo = fmin(v.lo, v.hi);
+        hi = fmax(v.lo, v.hi);
+    }
+    gearbox_model m;
+    if (gearbox_model_from_session(s, &m, &e) != GS_OK || gearbox_compute_modes(&m, &out->modes, &e) != GS_OK)
+        return cmd_fail_err(ctx, &e);
+    out->rpm_lo = lo * 60 / (2 * PI);
+    out->rpm_hi = hi * 60 / (2 * PI);
+    out->z[0] = m.z1;
+    out->z[1] = m.z2;
+    out->z[2] = m.z3;
+    out->z[3] = m.z4;
+    return GS_OK;
+}
+
+/* The excitation lines at a pinion speed: fr1 fr2 fr3 fm1 2fm1 3fm1 fm2 2fm2 3fm2. */
+void campbell_lines(const campbell_table *c, double rpm, double out[CAMPBELL_LINES])
+{
+    double fr1 = rpm / 60, fr2 = fr1 * c->z[0] / c->z[1], fr3 = fr2 * c->z[2] / c->z[3];
+    double fm1 = c->z[0] * fr1, fm2 = c->z[2] * fr2;
+    double v[CAMPBELL_LINES] = {fr1, fr2, fr3, fm1, 2 * fm1, 3 * fm1, fm2, 2 * fm2, 3 * fm2};
+    memcpy(out, v, sizeof v);
+}
+
+const char *const campbell_line_names[CAMPBELL_LINES] = {
+    "fr1", "fr2", "fr3", "fm1", "2fm1", "3fm1", "fm2", "2fm2", "3fm2",
+};
+
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"file", "rpm", NULL};
@@ -325,45 +365,36 @@ int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
     if (export_options(ctx, "campbell", argc, argv, keys, val) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
-    double lo = 0, hi = 1.5 * params_num(&s->params, P_SPEED);
-    if (!s->params.v[P_RUNUP].off)
-        hi = 1.2 * fmax(s->params.v[P_RUNUP].lo, s->params.v[P_RUNUP].hi);
+    campbell_table c;
+    if (campbell_get(ctx, "export campbell", val[1], &c) != GS_OK)
+        return GS_ERR;
     gs_err e;
-    if (val[1]) {
-        param_value v;
-        if (param_parse(P_RUNUP, val[1], &v, &e) != GS_OK || v.off)
-            return cmd_fail(ctx, "export campbell: rpm= takes LO:HI such as 0:3000rpm");
-        lo = fmin(v.lo, v.hi);
-        hi = fmax(v.lo, v.hi);
-    }
-    gearbox_model m;
-    gearbox_modes md;
-    if (gearbox_model_from_session(s, &m, &e) != GS_OK || gearbox_compute_modes(&m, &md, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
     char command[1024];
     csv_command_line(command, sizeof command, "export campbell", argc, argv);
     static const param_id shown[] = {P_Z1, P_Z2, P_Z3, P_Z4, P_DRIVE, P_ZETA_M, P_KP, P_KS, P_KG};
     csv_doc d;
     if (csv_begin(&d, s, &s->params, command, shown, (int)(sizeof shown / sizeof shown[0]), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
-    fprintf(d.f, "rpm [rpm],fr1 [Hz],fr2 [Hz],fr3 [Hz],fm1 [Hz],2fm1 [Hz],3fm1 [Hz],fm2 [Hz],2fm2 [Hz],3fm2 [Hz]");
-    for (int i = 0; i < md.n_damped; i++)
+    fprintf(d.f, "rpm [rpm]");
+    for (int i = 0; i < CAMPBELL_LINES; i++)
+        fprintf(d.f, ",%s [Hz]", campbell_line_names[i]);
+    for (int i = 0; i < c.modes.n_damped; i++)
         fprintf(d.f, ",damped mode %d [Hz]", i + 1);
     fprintf(d.f, "\n");
     const int rows = 101;
     for (int r = 0; r < rows; r++) {
-        double rad_s = lo + (hi - lo) * r / (rows - 1), rpm = rad_s * 60 / (2 * PI);
-        double fr1 = rpm / 60, fr2 = fr1 * m.z1 / m.z2, fr3 = fr2 * m.z3 / m.z4;
-        double fm1 = m.z1 * fr1, fm2 = m.z3 * fr2;
-        fprintf(d.f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", rpm, fr1, fr2, fr3, fm1, 2 * fm1,
-                3 * fm1, fm2, 2 * fm2, 3 * fm2);
-        for (int i = 0; i < md.n_damped; i++)
-            fprintf(d.f, ",%.9g", md.f_damped[i]);
+        double rpm = c.rpm_lo + (c.rpm_hi - c.rpm_lo) * r / (rows - 1), f[CAMPBELL_LINES];
+        campbell_lines(&c, rpm, f);
+        fprintf(d.f, "%.9g", rpm);
+        for (int i = 0; i < CAMPBELL_LINES; i++)
+            fprintf(d.f, ",%.9g", f[i]);
+        for (int i = 0; i < c.modes.n_damped; i++)
+            fprintf(d.f, ",%.9g", c.modes.f_damped[i]);
         fprintf(d.f, "\n");
     }
     if (csv_commit(&d, val[0], params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
     fprintf(ctx->out, "exported %d rows of the Campbell table (%d damped modes) to %s\n", rows,
-            md.n_damped, val[0]);
+            c.modes.n_damped, val[0]);
     return GS_OK;
 }

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_ECC 16
 #define PI 3.14159265358979323846
 
 /* "0,50,100um": a bare item takes the unit of the last item that has one. */
@@ -168,6 +167,52 @@ static const param_id stiffness_params[] = {
     P_BORE_GEAR, P_FOUNDATION, P_TABLE_POINTS, P_ECC, P_GAMMA,
 };
 
+int stiffness_curves_get(gs_ctx *ctx, const char *cmd, const char *list, stiffness_curves *out)
+{
+    memset(out, 0, sizeof *out);
+    gs_session *s = ctx->session;
+    ecc_tables et;
+    if (ecc_tables_get(ctx, cmd, list, 1, &et) != GS_OK)
+        return GS_ERR;
+    /* one pinion revolution at the table's resolution; stage 2 turns with
+     * gear 2, so its pinion angle is beta1 z1/z2 */
+    const int z1 = params_int(&s->params, P_Z1), z2 = params_int(&s->params, P_Z2);
+    const int rows = z1 * params_int(&s->params, P_TABLE_POINTS);
+    out->n = et.n;
+    out->rows = rows;
+    out->angle_deg = malloc((size_t)rows * sizeof *out->angle_deg);
+    out->k2 = malloc((size_t)rows * sizeof *out->k2);
+    int ok = out->angle_deg && out->k2;
+    for (int i = 0; i < et.n && ok; i++) {
+        out->ecc[i] = et.ecc[i];
+        out->k1[i] = malloc((size_t)rows * sizeof *out->k1[i]);
+        ok = out->k1[i] != NULL;
+    }
+    if (!ok) {
+        free_owned(et.t1, et.owned, et.n);
+        stiffness_curves_free(out);
+        return cmd_fail(ctx, "%s: out of memory", cmd);
+    }
+    for (int r = 0; r < rows; r++) {
+        double beta = 2 * PI * r / rows;
+        out->angle_deg[r] = 360.0 * r / rows;
+        for (int i = 0; i < et.n; i++)
+            out->k1[i][r] = mesh_stiffness_at(&et.t1[i], beta);
+        out->k2[r] = mesh_stiffness_at(&s->stiffness.table[1], beta * z1 / z2);
+    }
+    free_owned(et.t1, et.owned, et.n);
+    return GS_OK;
+}
+
+void stiffness_curves_free(stiffness_curves *c)
+{
+    free(c->angle_deg);
+    free(c->k2);
+    for (int i = 0; i < MAX_ECC; i++)
+        free(c->k1[i]);
+    memset(c, 0, sizeof *c);
+}
+
 int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"file", "ecc", NULL};
@@ -175,42 +220,33 @@ int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
     if (export_options(ctx, "stiffness", argc, argv, keys, val) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
-    ecc_tables et;
-    if (ecc_tables_get(ctx, "export stiffness", val[1], 1, &et) != GS_OK)
+    stiffness_curves c;
+    if (stiffness_curves_get(ctx, "export stiffness", val[1], &c) != GS_OK)
         return GS_ERR;
-    const int n = et.n;
-    const double *ecc = et.ecc;
-    mesh_table *t1 = et.t1;
-    int *owned = et.owned;
     gs_err e;
-
     char command[1024];
     csv_command_line(command, sizeof command, "export stiffness", argc, argv);
     csv_doc d;
     if (csv_begin(&d, s, &s->params, command, stiffness_params,
                   (int)(sizeof stiffness_params / sizeof stiffness_params[0]), &e) != GS_OK) {
-        free_owned(t1, owned, n);
+        stiffness_curves_free(&c);
         return cmd_fail_err(ctx, &e);
     }
     fprintf(d.f, "angle [deg]");
-    for (int i = 0; i < n; i++)
-        fprintf(d.f, ",k1 ecc=%gum [N/m]", ecc[i] * 1e6);
+    for (int i = 0; i < c.n; i++)
+        fprintf(d.f, ",k1 ecc=%gum [N/m]", c.ecc[i] * 1e6);
     fprintf(d.f, ",k2 [N/m]\n");
-    /* one pinion revolution at the table's resolution; stage 2 turns with
-     * gear 2, so its pinion angle is beta1 z1/z2 */
-    const int z1 = params_int(&s->params, P_Z1), z2 = params_int(&s->params, P_Z2);
-    const int rows = z1 * params_int(&s->params, P_TABLE_POINTS);
-    for (int r = 0; r < rows; r++) {
-        double beta = 2 * PI * r / rows;
-        fprintf(d.f, "%.9g", 360.0 * r / rows);
-        for (int i = 0; i < n; i++)
-            fprintf(d.f, ",%.9g", mesh_stiffness_at(&t1[i], beta));
-        fprintf(d.f, ",%.9g\n", mesh_stiffness_at(&s->stiffness.table[1], beta * z1 / z2));
+    for (int r = 0; r < c.rows; r++) {
+        fprintf(d.f, "%.9g", c.angle_deg[r]);
+        for (int i = 0; i < c.n; i++)
+            fprintf(d.f, ",%.9g", c.k1[i][r]);
+        fprintf(d.f, ",%.9g\n", c.k2[r]);
     }
-    free_owned(t1, owned, n);
+    int rows = c.rows, cols = c.n + 1;
+    stiffness_curves_free(&c);
     if (csv_commit(&d, val[0], params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
-    fprintf(ctx->out, "exported %d rows of %d stiffness columns to %s\n", rows, n + 1, val[0]);
+    fprintf(ctx->out, "exported %d rows of %d stiffness columns to %s\n", rows, cols, val[0]);
     return GS_OK;
 }
 

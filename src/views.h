@@ -28,6 +28,8 @@ typedef struct view_meta {
 typedef struct analysis_views {
     view_meta spec_m;
     spectrum spec;
+    unsigned spec_count;    /* spectra computed so far */
+    unsigned peaks_of;      /* the spec_count the peaks were found in */
     view_meta peaks_m;
     spectral_peak *peaks;
     size_t npeaks;
