@@ -676,8 +676,11 @@ static int do_rpmmap(gs_ctx *ctx, int argc, lex_word *argv)
     double from, to;
     if (pick_span(ctx, "rpmmap", &sv, val[8], val[9], &i0, &i1, &from, &to) != GS_OK)
         return GS_ERR;
-    double lo, hi;
-    speed_trend_range(rpm + i0, i1 - i0, &lo, &hi);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = i0; i < i1; i++) {
+        lo = rpm[i] < lo ? rpm[i] : lo;
+        hi = rpm[i] > hi ? rpm[i] : hi;
+    }
     double binwidth = (hi - lo) / 50;
     if (val[13]) {
         gs_err e;
@@ -792,6 +795,15 @@ static int do_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
     tf_map m;
     gs_err e;
     int rc = ordermap_compute(&os, &o.so, &m, &e);
+    /* above orders= lies the decimation filter's transition: not shown */
+    size_t keep = m.ny;
+    while (rc == GS_OK && keep > 2 && m.y[keep - 1] > orders * (1 + 1e-9))
+        keep--;
+    if (rc == GS_OK && keep < m.ny) {
+        for (size_t i = 0; i < m.nx; i++)
+            memmove(m.v + i * keep, m.v + i * m.ny, keep * sizeof *m.v);
+        m.ny = keep;
+    }
     double spr = os.spr, revs = os.revs;
     order_signal_free(&os);
     if (rc != GS_OK)
@@ -847,6 +859,8 @@ static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
     spectrum sp;
     gs_err e;
     int rc = spectrum_compute(os.x, os.n, os.spr, &o.so, &sp, &e);
+    while (rc == GS_OK && sp.nbins > 3 && sp.freq[sp.nbins - 1] > orders * (1 + 1e-9))
+        sp.nbins--;     /* above orders= lies the decimation filter's transition */
     double spr = os.spr, revs = os.revs;
     order_signal_free(&os);
     if (rc != GS_OK)

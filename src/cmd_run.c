@@ -7,6 +7,7 @@
 #include "shell.h"
 #include "strutil.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -327,11 +328,27 @@ int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_t
         hi = 1.2 * fmax(s->params.v[P_RUNUP].lo, s->params.v[P_RUNUP].hi);
     gs_err e;
     if (rpm_range) {
-        param_value v;
-        if (param_parse(P_RUNUP, rpm_range, &v, &e) != GS_OK || v.off)
-            return cmd_fail(ctx, "%s: rpm= takes LO:HI such as 0:3000rpm", cmd);
-        lo = fmin(v.lo, v.hi);
-        hi = fmax(v.lo, v.hi);
+        /* LO:HI with the unit on either or both ("0:3000rpm", "0rpm:50Hz") */
+        char a[64], b[64];
+        const char *colon = strchr(rpm_range, ':');
+        const char *unit = rpm_range + strlen(rpm_range);
+        while (unit > rpm_range && (isalpha((unsigned char)unit[-1]) || unit[-1] == '/'))
+            unit--;
+        double x, y;
+        int ok = colon && colon - rpm_range < 60 && strlen(colon + 1) < 60;
+        if (ok) {
+            snprintf(a, sizeof a, "%.*s", (int)(colon - rpm_range), rpm_range);
+            snprintf(b, sizeof b, "%s", colon + 1);
+            if (!strpbrk(a, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ") && *unit)
+                strncat(a, unit, sizeof a - strlen(a) - 1);
+            ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &x, &e) == GS_OK &&
+                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &y, &e) == GS_OK && x >= 0 && y > x;
+        }
+        if (!ok)
+            return cmd_fail(ctx, "%s: rpm= takes LO:HI with 0 <= LO < HI, such as 0:3000rpm, got '%s'", cmd,
+                            rpm_range);
+        lo = x;
+        hi = y;
     }
     gearbox_model m;
     if (gearbox_model_from_session(s, &m, &e) != GS_OK || gearbox_compute_modes(&m, &out->modes, &e) != GS_OK)

@@ -1,0 +1,900 @@
+/* cmd_plot.c - plot KIND: the session's results as PNG pictures through
+ * gnuplot (gnuplot.c drives the child process).
+ *
+ * Each plot renders into a temporary file beside its target and is renamed
+ * over it only when gnuplot has confirmed the picture (the driver's sync
+ * marker), so a failed plot leaves the old picture, and a file that is not
+ * a PNG is never replaced unless overwrite is on.  Every string that comes
+ * from the user or a file (paths, session and signal names, units) reaches
+ * gnuplot through gp_quote, and titles and labels are set noenhanced.
+ * Large data goes inline in binary; line plots are reduced to what the
+ * picture can show (min/max per pixel column for signals, the maximum per
+ * column for spectra), which keeps every peak and every extreme. */
+#define _POSIX_C_SOURCE 200809L
+#include "cmd.h"
+#include "gnuplot.h"
+#include "strutil.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+#define PLOT_TIMEOUT 20.0       /* s: the longest a picture may take gnuplot
+                                   (GEARSCOPE_PLOT_TIMEOUT overrides) */
+
+typedef struct plot_job {
+    gs_ctx *ctx;
+    const char *kind;
+    char path[1024];            /* the target */
+    char tmp[1100];             /* rendered here, then renamed */
+    int width, height;
+    int db, db_given;
+    double from, to;            /* the x range asked for, or NAN */
+    gp_proc *gp;
+    gs_err e;
+    int own;                    /* e holds a whole message, not the driver's */
+    double started;             /* wall clock, s */
+} plot_job;
+
+static double wall_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Fail a plot step with a whole message ("plot time: ..."). */
+static int jfail(plot_job *j, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int jfail(plot_job *j, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(j->e.msg, sizeof j->e.msg, fmt, ap);
+    va_end(ap);
+    j->own = 1;
+    return GS_ERR;
+}
+
+/* ---- set-up and finish ---------------------------------------------------- */
+
+static int parse_size(plot_job *j, const char *text)
+{
+    int w, h;
+    char tail;
+    if (sscanf(text, "%dx%d%c", &w, &h, &tail) != 2 || w < 200 || h < 150 || w > 8000 || h > 8000)
+        return cmd_fail(j->ctx, "plot %s: size takes WxH in pixels, from 200x150 to 8000x8000, got '%s'",
+                        j->kind, text);
+    j->width = w;
+    j->height = h;
+    return GS_OK;
+}
+
+static int png_signature(const char *path)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    return file_has_magic(path, (const char *)sig, sizeof sig);
+}
+
+/* The target path, the output directory made if needed, the file checked,
+ * gnuplot started with the terminal set.  range_kind says what from= and
+ * to= mean for this kind (Q_NONE: not taken). */
+static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const char *file, const char *size,
+                      const char *db, const char *from, const char *to, quantity_kind range_kind)
+{
+    memset(j, 0, sizeof *j);
+    j->ctx = ctx;
+    j->kind = kind;
+    j->width = 1200;
+    j->height = 800;
+    j->from = j->to = NAN;
+    gs_session *s = ctx->session;
+    if (size && parse_size(j, size) != GS_OK)
+        return GS_ERR;
+    if (db) {
+        param_value v;
+        if (param_parse(P_DB, db, &v, &j->e) != GS_OK)
+            return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
+        j->db = (int)v.num;
+        j->db_given = 1;
+    }
+    if ((from || to) && range_kind == Q_NONE)
+        return cmd_fail(ctx, "plot %s: takes no from= or to=", kind);
+    static const char *const unit_of[Q_KIND_COUNT] = {[Q_TIME] = "s", [Q_FREQ] = "Hz", [Q_SPEED] = "rpm"};
+    if (from && quantity_parse(from, range_kind, unit_of[range_kind], "from", &j->from, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
+    if (to && quantity_parse(to, range_kind, unit_of[range_kind], "to", &j->to, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
+    if (range_kind == Q_SPEED) {
+        j->from *= 60 / (2 * PI);
+        j->to *= 60 / (2 * PI);
+    }
+    if (!isnan(j->from) && !isnan(j->to) && !(j->from < j->to))
+        return cmd_fail(ctx, "plot %s: from= must be below to=", kind);
+    /* the output directory is made when missing (its parent must exist) */
+    const char *dir = params_text(&s->params, P_OUTDIR);
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return cmd_fail(ctx, "plot %s: cannot make the directory '%s': %s", kind, dir, strerror(errno));
+    if (file) {
+        if (!file[0])
+            return cmd_fail(ctx, "plot %s: file= needs a path", kind);
+        str_copy(j->path, file, sizeof j->path);
+    } else {
+        snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
+    }
+    /* a quoted path, or the refusal that names what is not allowed */
+    char q[2400];
+    if (gp_quote_path(q, sizeof q, j->path, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot %s: file name refused: %s", kind, j->e.msg);
+    if (png_signature(j->path) == 0 && !params_int(&s->params, P_OVERWRITE))
+        return cmd_fail(ctx, "plot %s: '%s' exists and is not a PNG; choose another file= or set overwrite on",
+                        kind, j->path);
+    const char *slash = strrchr(j->path, '/');
+    int dirlen = slash ? (int)(slash - j->path + 1) : 0;
+    snprintf(j->tmp, sizeof j->tmp, "%.*s.%s.tmp%ld", dirlen, j->path, slash ? slash + 1 : j->path,
+             (long)getpid());
+    if (gp_quote_path(q, sizeof q, j->tmp, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot %s: file name refused: %s", kind, j->e.msg);
+    const char *program = getenv("GEARSCOPE_GNUPLOT"), *limit = getenv("GEARSCOPE_PLOT_TIMEOUT");
+    double timeout = limit && atof(limit) > 0 ? atof(limit) : PLOT_TIMEOUT;
+    j->started = wall_clock();
+    if (gp_open(&j->gp, program && *program ? program : "gnuplot", timeout, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot: %s", j->e.msg);
+    if (gp_cmd(j->gp, &j->e, "set terminal pngcairo size %d,%d enhanced font 'sans,%d' linewidth 1.5\n"
+               "set output %s\nset grid\nset key noenhanced\n", j->width, j->height,
+               j->width >= 1000 ? 13 : 10, q) != GS_OK) {
+        gp_close(j->gp);
+        return cmd_fail(ctx, "plot: %s", j->e.msg);
+    }
+    return GS_OK;
+}
+
+/* Send gnuplot text; on failure the job's error holds why. */
+static int gp(plot_job *j, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int gp(plot_job *j, const char *fmt, ...)
+{
+    char buf[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    if (n < 0 || (size_t)n >= sizeof buf)
+        return gs_fail(&j->e, "a gnuplot command of %d bytes is too long", n);
+    return gp_cmd(j->gp, &j->e, "%s", buf);
+}
+
+/* A string for gnuplot, quoted; s must have passed through gp_quote's
+ * rules (text from the user or a file) or be our own. */
+static int quoted(plot_job *j, char *buf, size_t n, const char *s)
+{
+    return gp_quote(buf, n, s, &j->e);
+}
+
+static int set_text(plot_job *j, const char *what, const char *text)
+{
+    char q[1200];
+    if (quoted(j, q, sizeof q, text) != GS_OK)
+        return GS_ERR;
+    return gp(j, "set %s %s noenhanced\n", what, q);
+}
+
+/* Wait for gnuplot's confirmation, move the picture into place. */
+static int plot_end(plot_job *j, int rc)
+{
+    gs_ctx *ctx = j->ctx;
+    if (rc == GS_OK)
+        rc = gp_sync(j->gp, &j->e);
+    gp_close(j->gp);
+    j->gp = NULL;
+    if (rc == GS_OK && rename(j->tmp, j->path) != 0) {
+        gs_fail(&j->e, "cannot write '%s': %s", j->path, strerror(errno));
+        rc = GS_ERR;
+    }
+    if (rc != GS_OK) {
+        unlink(j->tmp);
+        return j->own ? cmd_fail(ctx, "%s", j->e.msg) : cmd_fail(ctx, "plot: %s", j->e.msg);
+    }
+    fprintf(ctx->out, "plot: %s written to %s (%dx%d, %.2f s)\n", j->kind, j->path, j->width, j->height,
+            wall_clock() - j->started);
+    return GS_OK;
+}
+
+static int send_doubles(plot_job *j, const double *v, size_t n)
+{
+    return gp_write(j->gp, v, n * sizeof *v, &j->e);
+}
+
+/* ---- titles -------------------------------------------------------------- */
+
+/* "paper: ecc 100 um, 1240 rpm, Tin 50 N m" for a run's view (its run's
+ * parameters), "paper: imported FILE" for an imported one. */
+static void title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
+{
+    if (m && !m->from_run) {
+        const char *base = strrchr(m->origin, '/');
+        snprintf(buf, n, "%.100s: imported %.120s", s->name, base ? base + 1 : m->origin);
+        return;
+    }
+    const gs_params *p = s->signals.n ? &s->run_params : &s->params;
+    char speed[64];
+    if (!p->v[P_RUNUP].off)
+        snprintf(speed, sizeof speed, "run-up %.0f-%.0f rpm", p->v[P_RUNUP].lo * 60 / (2 * PI),
+                 p->v[P_RUNUP].hi * 60 / (2 * PI));
+    else
+        snprintf(speed, sizeof speed, "%.6g rpm", params_num(p, P_SPEED) * 60 / (2 * PI));
+    snprintf(buf, n, "%s: ecc %.6g um, %s, Tin %.6g N m", s->name, params_num(p, P_ECC) * 1e6, speed,
+             params_num(p, P_TIN));
+}
+
+/* ---- line data, reduced to the picture ------------------------------------- */
+
+/* min and max of each of `cols` columns over [i0, i1): the envelope a line
+ * plot of many more points than pixels shows anyway. */
+static size_t envelope(const double *t, const double *x, size_t i0, size_t i1, size_t cols, double *out)
+{
+    size_t n = i1 - i0, k = 0;
+    if (n <= 2 * cols) {
+        for (size_t i = i0; i < i1; i++) {
+            out[2 * k] = t[i];
+            out[2 * k + 1] = x[i];
+            k++;
+        }
+        return k;
+    }
+    for (size_t c = 0; c < cols; c++) {
+        size_t a = i0 + n * c / cols, b = i0 + n * (c + 1) / cols;
+        size_t lo = a, hi = a;
+        for (size_t i = a; i < b; i++) {
+            if (x[i] < x[lo])
+                lo = i;
+            if (x[i] > x[hi])
+                hi = i;
+        }
+        size_t first = lo < hi ? lo : hi, second = lo < hi ? hi : lo;
+        out[2 * k] = t[first];
+        out[2 * k + 1] = x[first];
+        k++;
+        out[2 * k] = t[second];
+        out[2 * k + 1] = x[second];
+        k++;
+    }
+    return k;
+}
+
+/* An explicit y range over the finite y of k (x, y) pairs, padded: gnuplot
+ * warns about the empty range of a constant signal, and a warning fails
+ * the plot. */
+static int set_yrange_of(plot_job *j, const double *xy, size_t k)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < k; i++)
+        if (isfinite(xy[2 * i + 1])) {
+            lo = fmin(lo, xy[2 * i + 1]);
+            hi = fmax(hi, xy[2 * i + 1]);
+        }
+    if (!isfinite(lo))
+        lo = -1, hi = 1;
+    double pad = hi > lo ? 0.05 * (hi - lo) : (lo != 0 ? 0.1 * fabs(lo) : 1);
+    return gp(j, "set yrange [%.12g:%.12g]\n", lo - pad, hi + pad);
+}
+
+/* ---- time -------------------------------------------------------------------- */
+
+static int plot_time(plot_job *j, const char *signals)
+{
+    gs_session *s = j->ctx->session;
+    const signal_set *sg = &s->signals;
+    const imported_set *im = &s->imported;
+    char list[512];
+    str_copy(list, signals ? signals : params_text(&s->params, P_SIGNAL), sizeof list);
+    const double *cols[8];
+    const char *names[8], *units[8];
+    int nc = 0, imported = 0;
+    for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (nc == 8)
+            return jfail(j, "plot time: at most 8 signals in one picture");
+        int id = signal_find(tok);
+        size_t k;
+        for (k = 0; k < im->ncols && strcmp(im->names[k], tok); k++)
+            ;
+        if (k < im->ncols) {
+            cols[nc] = im->col[k];
+            names[nc] = im->names[k];
+            units[nc] = im->units[k];
+            imported = 1;
+        } else if (id > 0 && sg->n) {
+            cols[nc] = sg->v[id];
+            names[nc] = signal_name(id);
+            units[nc] = signal_unit(id);
+        } else if (id > 0) {
+            return jfail(j, "plot time: signal '%s' comes from a run, and there is none yet (run)", tok);
+        } else {
+            return jfail(j, "plot time: unknown signal '%s' (signals lists them)", tok);
+        }
+        nc++;
+    }
+    if (nc == 0)
+        return jfail(j, "plot time: signals= names none");
+    if (imported && nc > 1)
+        for (int i = 0; i < nc; i++)
+            if ((signal_find(names[i]) >= 0) != (signal_find(names[0]) >= 0))
+                return jfail(j, "plot time: a run's and imported signals have different time axes; "
+                                "plot them apart");
+    size_t n = imported ? im->n : sg->n;
+    double fs = imported ? (im->fs > 0 ? im->fs : 1) : sg->fs, t0 = imported ? 0 : sg->v[S_T][0];
+    int per_sample = imported && im->fs <= 0;
+    double *t = malloc(n * sizeof *t);
+    if (!t)
+        return jfail(j, "plot time: out of memory");
+    for (size_t i = 0; i < n; i++)
+        t[i] = t0 + (double)i / fs;
+    double a = isnan(j->from) ? t[0] : j->from, b = isnan(j->to) ? t[n - 1] : j->to;
+    size_t i0 = 0, i1 = n;
+    while (i0 < n && t[i0] < a - 1e-12)
+        i0++;
+    while (i1 > i0 && t[i1 - 1] > b + 1e-12)
+        i1--;
+    if (i1 < i0 + 2) {
+        double first = t[0], last = t[n - 1];
+        free(t);
+        return jfail(j, "plot time: from= and to= hold fewer than 2 samples of %.6g .. %.6g %s", first, last,
+                     per_sample ? "samples" : "s");
+    }
+    size_t cols_px = (size_t)j->width;
+    double *buf = malloc(4 * cols_px * sizeof *buf + 4 * sizeof *buf);
+    if (!buf) {
+        free(t);
+        return jfail(j, "plot time: out of memory");
+    }
+    char head[256], title[512];
+    view_meta vm;
+    memset(&vm, 0, sizeof vm);
+    vm.from_run = !imported;
+    if (imported)
+        str_copy(vm.origin, im->path, sizeof vm.origin);
+    title_head(s, &vm, head, sizeof head);
+    snprintf(title, sizeof title, "%s | time response, %.6g .. %.6g %s", head, t[i0], t[i1 - 1],
+             per_sample ? "samples" : "s");
+    int rc = gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
+    for (int c = 0; c < nc && rc == GS_OK; c++) {
+        char label[160];
+        snprintf(label, sizeof label, "%s [%s]", names[c], units[c][0] ? units[c] : "1");
+        rc = set_text(j, "ylabel", label);
+        if (rc == GS_OK && c == 0)
+            rc = set_text(j, "title", title);
+        if (rc == GS_OK && c == nc - 1)
+            rc = set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
+        if (rc == GS_OK)
+            rc = gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
+                    c < nc - 1 ? "set format x ''" : "set format x '%g'", t[i0], t[i1 - 1]);
+        size_t k = envelope(t, cols[c], i0, i1, cols_px, buf);
+        if (rc == GS_OK)
+            rc = set_yrange_of(j, buf, k);
+        if (rc == GS_OK)
+            rc = gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
+                    "'#1f4e99' notitle\n", k);
+        if (rc == GS_OK)
+            rc = send_doubles(j, buf, 2 * k);
+        if (rc == GS_OK)
+            rc = gp(j, "unset title\n");
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "unset multiplot\n");
+    free(buf);
+    free(t);
+    return rc;
+}
+
+/* ---- spectrum -------------------------------------------------------------------- */
+
+static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                              const char *xname, const char *xunit, int with_peaks)
+{
+    gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    int db = j->db_given ? j->db : m->db;
+    double a = isnan(j->from) ? sp->freq[0] : j->from, b = isnan(j->to) ? sp->freq[sp->nbins - 1] : j->to;
+    size_t k0 = 0, k1 = sp->nbins;
+    while (k0 < sp->nbins && sp->freq[k0] < a)
+        k0++;
+    while (k1 > k0 && sp->freq[k1 - 1] > b)
+        k1--;
+    if (k1 < k0 + 2)
+        return jfail(j, "plot %s: from= and to= hold fewer than 2 bins of 0 .. %.6g %s", j->kind,
+                        sp->freq[sp->nbins - 1], xunit);
+    /* the maximum of each pixel column: every peak stays */
+    size_t cols = (size_t)j->width, n = k1 - k0, pts = n <= 2 * cols ? n : cols;
+    double *buf = malloc(2 * pts * sizeof *buf);
+    if (!buf)
+        return jfail(j, "plot %s: out of memory", j->kind);
+    double top = -INFINITY;
+    for (size_t c = 0; c < pts; c++) {
+        size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
+        for (size_t k = lo; k < hi; k++)
+            if (sp->value[k] > sp->value[best])
+                best = k;
+        double val = display_value(sp->value[best], sp->opts.scale, db, m->ref);
+        buf[2 * c] = sp->freq[best];
+        buf[2 * c + 1] = isfinite(val) ? val : NAN;
+        if (isfinite(val) && val > top)
+            top = val;
+    }
+    char head[256], title[600], ylab[160], unit[96], q[400];
+    title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
+    snprintf(title, sizeof title, "%s | %s of %s, %.6g .. %.6g %s, %s, bins %.4g %s%s", head, what,
+             m->signal, m->from, m->to, time_unit(m), window_name(sp->opts.window), sp->df, xunit,
+             sp->segments > 1 ? ", averaged" : "");
+    snprintf(ylab, sizeof ylab, "%s [%s]",
+             sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
+             : sp->opts.scale == SCALE_POWER ? "power" : "power spectral density", unit);
+    char xl[64];
+    snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
+    int rc = set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = set_text(j, "ylabel", ylab);
+    if (rc == GS_OK)
+        rc = set_text(j, "xlabel", xl);
+    if (rc == GS_OK)
+        rc = gp(j, "set xrange [%.12g:%.12g]\n", buf[0], buf[2 * (pts - 1)]);
+    if (rc == GS_OK && db && isfinite(top))
+        rc = gp(j, "set yrange [%.12g:%.12g]\n", top - 100, top + 5);
+    else if (rc == GS_OK)
+        rc = gp(j, "set yrange [0:%.12g]\n", isfinite(top) && top > 0 ? 1.12 * top : 1);
+    /* the labelled peaks of this very spectrum */
+    int labels = 0;
+    if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
+        for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
+            const spectral_peak *p = &v->peaks[i];
+            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)])
+                continue;
+            char text[160];
+            snprintf(text, sizeof text, "%s%s%.5g %s", p->label, p->label[0] ? " " : "", p->freq, xunit);
+            if (quoted(j, q, sizeof q, text) != GS_OK) {
+                rc = GS_ERR;
+                break;
+            }
+            double val = display_value(p->value, sp->opts.scale, db, m->ref);
+            rc = gp(j, "set label %d %s at %.12g,%.12g left offset 0.6,0.4 rotate by 35 front font ',%d' "
+                    "noenhanced point pt 7 ps 0.6 lc rgb '#b2182b'\n", (int)i + 1, q, p->freq, val,
+                    j->width >= 1000 ? 10 : 8);
+            labels++;
+        }
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
+                "'#1f4e99' notitle\n", pts);
+    if (rc == GS_OK)
+        rc = send_doubles(j, buf, 2 * pts);
+    free(buf);
+    (void)labels;
+    return rc;
+}
+
+/* ---- colour maps ------------------------------------------------------------------ */
+
+/* A map onto an even grid of at most `cols` columns in x, each the frame
+ * nearest in x (none within half a frame spacing: NaN, shown blank), in
+ * the display's values, row-major in y for gnuplot's binary array. */
+static double *regrid(const tf_map *m, size_t cols, size_t j0, size_t j1, double x0, double x1, int db,
+                      double ref, spectrum_scale scale, size_t *nx_out, double *vmax)
+{
+    size_t nx = m->nx < cols ? m->nx : cols, ny = j1 - j0;
+    if (nx < 2)
+        nx = 2;
+    double *g = malloc(nx * ny * sizeof *g);
+    if (!g)
+        return NULL;
+    /* the widest gap between neighbouring frames decides what is "none" */
+    double gap = 0;
+    for (size_t i = 1; i < m->nx; i++)
+        gap = fmax(gap, fabs(m->x[i] - m->x[i - 1]));
+    double spacing = (x1 - x0) / (double)(nx - 1);
+    *vmax = -INFINITY;
+    size_t best = 0;
+    for (size_t c = 0; c < nx; c++) {
+        double x = x0 + spacing * (double)c;
+        double d = INFINITY;
+        for (size_t i = 0; i < m->nx; i++)
+            if (fabs(m->x[i] - x) < d) {
+                d = fabs(m->x[i] - x);
+                best = i;
+            }
+        int none = d > fmax(0.5 * spacing, 0.75 * gap);
+        for (size_t r = 0; r < ny; r++) {
+            double v = none ? NAN : display_value(m->v[best * m->ny + j0 + r], scale, db, ref);
+            g[r * nx + c] = v;
+            if (isfinite(v) && v > *vmax)
+                *vmax = v;
+        }
+    }
+    /* no NaN for gnuplot (it warns, and a warning fails the plot): what
+     * has no value (no frame near, log of 0) shows as the bottom of the
+     * colour range */
+    double vmin = INFINITY;
+    for (size_t i = 0; i < nx * ny; i++)
+        if (isfinite(g[i]) && g[i] < vmin)
+            vmin = g[i];
+    double floor_v = db ? *vmax - 80 : (isfinite(vmin) ? vmin : 0);
+    for (size_t i = 0; i < nx * ny; i++)
+        if (!isfinite(g[i]) || (db && g[i] < floor_v))
+            g[i] = floor_v;
+    if (!isfinite(*vmax))
+        *vmax = floor_v + 1;
+    *nx_out = nx;
+    return g;
+}
+
+static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const char *what, const char *xlabel,
+                    const char *ylabel, const char *yunit, const double *lines, int nlines,
+                    const char *const *line_names)
+{
+    gs_session *s = j->ctx->session;
+    int db = j->db_given ? j->db : 1;     /* colour maps read best in dB */
+    double xlo = INFINITY, xhi = -INFINITY;
+    for (size_t i = 0; i < map->nx; i++) {
+        xlo = fmin(xlo, map->x[i]);
+        xhi = fmax(xhi, map->x[i]);
+    }
+    if (!isnan(j->from))
+        xlo = fmax(xlo, j->from);
+    if (!isnan(j->to))
+        xhi = fmin(xhi, j->to);
+    if (!(xhi > xlo))
+        return jfail(j, "plot %s: from= and to= leave nothing of the map", j->kind);
+    size_t nx, ny = map->ny;
+    double vmax;
+    double *g = regrid(map, (size_t)j->width, 0, ny, xlo, xhi, db, m->ref, map->opts.scale, &nx, &vmax);
+    if (!g)
+        return jfail(j, "plot %s: out of memory", j->kind);
+    char head[256], title[600], unit[96], cb[160];
+    title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, map->opts.scale, db, m->ref, yunit);
+    snprintf(title, sizeof title, "%s | %s of %s, %s window, frames of %zu, bins %.4g %s", head, what,
+             m->signal, window_name(map->opts.window), map->nfft, map->df, yunit);
+    snprintf(cb, sizeof cb, "%s [%s]", map->opts.scale == SCALE_PEAK ? "amplitude (peak)"
+             : map->opts.scale == SCALE_RMS ? "amplitude (rms)" : map->opts.scale == SCALE_POWER ? "power"
+             : "psd", unit);
+    double dx = (xhi - xlo) / (double)(nx - 1), dy = map->y[1] - map->y[0];
+    int rc = set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = set_text(j, "xlabel", xlabel);
+    if (rc == GS_OK)
+        rc = set_text(j, "ylabel", ylabel);
+    if (rc == GS_OK)
+        rc = set_text(j, "cblabel", cb);
+    if (rc == GS_OK)
+        rc = gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
+                "5 '#fcfdbf')\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
+                "set tics out\n", xlo - 0.5 * dx, xhi + 0.5 * dx, map->y[0], map->y[ny - 1]);
+    if (rc == GS_OK)
+        rc = db ? gp(j, "set cbrange [%.12g:%.12g]\n", vmax - 80, vmax) : gp(j, "set cbrange [*:*]\n");
+    for (int i = 0; i < nlines && rc == GS_OK; i++) {
+        /* order lines: frequency = order x rpm / 60 */
+        double y0 = lines[i] * xlo / 60, y1 = lines[i] * xhi / 60;
+        char q[128];
+        if (quoted(j, q, sizeof q, line_names[i]) != GS_OK) {
+            rc = GS_ERR;
+            break;
+        }
+        double xl = xlo + 0.93 * (xhi - xlo), yl = lines[i] * xl / 60;
+        rc = gp(j, "set arrow %d from %.12g,%.12g to %.12g,%.12g nohead front lc rgb '#ffffff' dt 2 lw 1\n"
+                "set label %d %s at %.12g,%.12g right front tc rgb '#ffffff' offset 0,0.8 noenhanced\n", i + 1,
+                xlo, y0, xhi, y1, i + 1, q, xl, yl);
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "plot '-' binary array=(%zu,%zu) format='%%float64' origin=(%.12g,%.12g) dx=%.12g dy=%.12g "
+                "using 1 with image notitle\n", nx, ny, xlo, map->y[0], dx, dy);
+    if (rc == GS_OK)
+        rc = send_doubles(j, g, nx * ny);
+    free(g);
+    return rc;
+}
+
+/* ---- waterfall ------------------------------------------------------------------------ */
+
+static int plot_waterfall(plot_job *j)
+{
+    gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    const view_meta *m = &v->wf_m;
+    const tf_map *w = &v->wf;
+    int db = j->db_given ? j->db : m->db;
+    double a = isnan(j->from) ? w->y[0] : j->from, b = isnan(j->to) ? w->y[w->ny - 1] : j->to;
+    size_t k0 = 0, k1 = w->ny;
+    while (k0 < w->ny && w->y[k0] < a)
+        k0++;
+    while (k1 > k0 && w->y[k1 - 1] > b)
+        k1--;
+    if (k1 < k0 + 2)
+        return jfail(j, "plot waterfall: from= and to= hold fewer than 2 bins");
+    /* hidden lines need a grid: every slice on the same columns, each the
+     * maximum of its bins (at most 400 per slice) */
+    size_t n = k1 - k0, pts = n < 400 ? n : 400;
+    double top = -INFINITY;
+    int rc = gp(j, "$wf << EOD\n");
+    for (size_t i = 0; i < w->nx && rc == GS_OK; i++) {
+        for (size_t c = 0; c < pts && rc == GS_OK; c++) {
+            size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
+            for (size_t k = lo; k < hi; k++)
+                if (w->v[i * w->ny + k] > w->v[i * w->ny + best])
+                    best = k;
+            double val = display_value(w->v[i * w->ny + best], w->opts.scale, db, m->ref);
+            if (isfinite(val) && val > top)
+                top = val;
+            rc = gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i], isfinite(val) ? val : -1e300);
+        }
+        if (rc == GS_OK)
+            rc = gp(j, "\n");
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "EOD\n");
+    char head[256], title[600], unit[96], zl[160];
+    title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, w->opts.scale, db, m->ref, freq_unit(m));
+    snprintf(title, sizeof title, "%s | waterfall of %s, %zu slices of %zu, %s window", head, m->signal, w->nx,
+             w->nfft, window_name(w->opts.window));
+    snprintf(zl, sizeof zl, "%s [%s]", w->opts.scale == SCALE_PEAK ? "amplitude" : "value", unit);
+    char xl[64];
+    snprintf(xl, sizeof xl, "frequency [%s]", freq_unit(m));
+    if (rc == GS_OK)
+        rc = set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = set_text(j, "xlabel", xl);
+    if (rc == GS_OK)
+        rc = set_text(j, "ylabel", v->wf_rpm ? "speed [rpm]" : "time [s]");
+    if (rc == GS_OK)
+        rc = set_text(j, "zlabel", zl);
+    double zlo = db ? top - 80 : 0;
+    if (rc == GS_OK)
+        rc = gp(j, "set hidden3d\nset view 62,28\nset xyplane 0\nset zlabel rotate parallel\n"
+                "set zrange [%.12g:%.12g]\nsplot $wf using 1:2:3 with lines lc rgb '#1f4e99' notitle\n",
+                zlo, isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1);
+    return rc;
+}
+
+/* ---- stiffness and campbell ----------------------------------------------------------------- */
+
+static int plot_stiffness(plot_job *j, const char *ecc_list)
+{
+    gs_session *s = j->ctx->session;
+    stiffness_curves c;
+    if (stiffness_curves_get(j->ctx, "plot stiffness", ecc_list ? ecc_list : "0,50,100um", &c) != GS_OK)
+        return jfail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
+             "module %.6g mm)", s->name, params_int(&s->params, P_Z1), params_int(&s->params, P_Z2),
+             params_num(&s->params, P_MODULE) * 1e3);
+    int rc = set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = set_text(j, "xlabel", "pinion angle [deg]");
+    if (rc == GS_OK)
+        rc = set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
+    static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
+    char cmd[3072] = "plot ";
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        char name[64], q[128];
+        snprintf(name, sizeof name, "ecc = %.6g um", c.ecc[i] * 1e6);
+        if (quoted(j, q, sizeof q, name) != GS_OK) {
+            rc = GS_ERR;
+            break;
+        }
+        size_t used = strlen(cmd);
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(%d) format='%%float64%%float64' "
+                 "using 1:($2/1e8) with lines lw 1.2 lc rgb '%s' title %s", i ? ", " : "", c.rows,
+                 colours[i % 6], q);
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "set xrange [0:360]\nset xtics 30\nset key outside bottom center horizontal\n%s", cmd);
+    double *buf = malloc(2 * (size_t)c.rows * sizeof *buf);
+    if (!buf && rc == GS_OK)
+        rc = jfail(j, "plot stiffness: out of memory");
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        for (int r = 0; r < c.rows; r++) {
+            buf[2 * r] = c.angle_deg[r];
+            buf[2 * r + 1] = c.k1[i][r];
+        }
+        rc = send_doubles(j, buf, 2 * (size_t)c.rows);
+    }
+    free(buf);
+    stiffness_curves_free(&c);
+    return rc;
+}
+
+static int plot_campbell(plot_job *j, const char *rpm_range)
+{
+    gs_session *s = j->ctx->session;
+    campbell_table c;
+    if (campbell_get(j->ctx, "plot campbell", rpm_range, &c) != GS_OK)
+        return jfail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
+             "(drive %s)", s->name, params_int(&s->params, P_DRIVE) ? "speed" : "torque");
+    double lo = c.rpm_lo, hi = c.rpm_hi, top[CAMPBELL_LINES];
+    campbell_lines(&c, hi, top);
+    double ftop = 0;
+    for (int i = 0; i < c.modes.n_damped; i++)
+        ftop = fmax(ftop, c.modes.f_damped[i]);
+    ftop = fmax(1.3 * ftop, 1.05 * top[5]);
+    int rc = set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = set_text(j, "xlabel", "pinion speed [rpm]");
+    if (rc == GS_OK)
+        rc = set_text(j, "ylabel", "frequency [Hz]");
+    int nl = CAMPBELL_LINES + c.modes.n_damped;
+    char cmd[3072] = "plot ";
+    for (int i = 0; i < nl && rc == GS_OK; i++) {
+        char name[64], q[128];
+        if (i < CAMPBELL_LINES)
+            snprintf(name, sizeof name, "%s", campbell_line_names[i]);
+        else
+            snprintf(name, sizeof name, "mode %.5g Hz (zeta %.3g)", c.modes.f_damped[i - CAMPBELL_LINES],
+                     c.modes.zeta[i - CAMPBELL_LINES]);
+        if (quoted(j, q, sizeof q, name) != GS_OK) {
+            rc = GS_ERR;
+            break;
+        }
+        size_t used = strlen(cmd);
+        static const char *const colour[CAMPBELL_LINES] = {"#999999", "#bbbbbb", "#dddddd", "#1f4e99", "#4393c3",
+                                                           "#92c5de", "#b2182b", "#d6604d", "#f4a582"};
+        char style[64];
+        if (i < CAMPBELL_LINES)
+            snprintf(style, sizeof style, "dt 1 lw 1.5 lc rgb '%s'", colour[i]);
+        else
+            snprintf(style, sizeof style, "dt 2 lw 2.5 lc rgb '#000000'");
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(2) format='%%float64%%float64' using 1:2 "
+                 "with lines %s title %s", i ? ", " : "", style, q);
+    }
+    if (rc == GS_OK)
+        rc = gp(j, "set xrange [%.12g:%.12g]\nset yrange [0:%.12g]\nset key outside right top\n%s", lo, hi,
+                ftop, cmd);
+    for (int i = 0; i < nl && rc == GS_OK; i++) {
+        double seg[4];
+        if (i < CAMPBELL_LINES) {
+            double f0[CAMPBELL_LINES], f1[CAMPBELL_LINES];
+            campbell_lines(&c, lo, f0);
+            campbell_lines(&c, hi, f1);
+            seg[0] = lo, seg[1] = f0[i], seg[2] = hi, seg[3] = f1[i];
+        } else {
+            double f = c.modes.f_damped[i - CAMPBELL_LINES];
+            seg[0] = lo, seg[1] = f, seg[2] = hi, seg[3] = f;
+        }
+        rc = send_doubles(j, seg, 4);
+    }
+    return rc;
+}
+
+/* ---- the command ------------------------------------------------------------------------------ */
+
+static const char *const kinds[] = {"time", "spectrum", "stft", "waterfall", "rpmmap", "ordermap",
+                                    "orderspectrum", "stiffness", "campbell", NULL};
+
+static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    if (argc < 1 || argv[0].eq > 0) {
+        return cmd_fail(ctx, "plot needs KIND (time, spectrum, stft, waterfall, rpmmap, ordermap, "
+                        "orderspectrum, stiffness or campbell)");
+    }
+    const char *kind = argv[0].text;
+    int k;
+    for (k = 0; kinds[k] && strcmp(kinds[k], kind); k++)
+        ;
+    if (!kinds[k])
+        return cmd_fail(ctx, "plot: unknown kind '%s' (time, spectrum, stft, waterfall, rpmmap, ordermap, "
+                        "orderspectrum, stiffness or campbell)", kind);
+    static const char *const keys[] = {"file", "from", "to", "db", "size", "signals", "orders", "ecc", "rpm",
+                                       NULL};
+    const char *val[9];
+    char cmdname[32];
+    snprintf(cmdname, sizeof cmdname, "plot %s", kind);
+    if (cmd_options(ctx, cmdname, argc - 1, argv + 1, keys, val) != GS_OK)
+        return GS_ERR;
+    /* options that belong to other kinds */
+    static const char *const own[9] = {NULL, NULL, NULL, NULL, NULL, "time", "rpmmap", "stiffness", "campbell"};
+    for (int i = 5; i < 9; i++)
+        if (val[i] && strcmp(kind, own[i]))
+            return cmd_fail(ctx, "plot %s: %s= applies to plot %s", kind, keys[i], own[i]);
+    const analysis_views *v = &ctx->session->views;
+    quantity_kind range = Q_NONE;
+    const view_meta *m = NULL;
+    const char *needs = NULL;
+    switch (k) {
+    case 0: range = Q_TIME; break;
+    case 1: range = Q_FREQ; m = &v->spec_m; needs = "spectrum"; break;
+    case 2: range = Q_TIME; m = &v->stft_m; needs = "stft"; break;
+    case 3: range = Q_FREQ; m = &v->wf_m; needs = "waterfall"; break;
+    case 4: range = Q_SPEED; m = &v->rpmmap_m; needs = "rpmmap"; break;
+    case 5: range = Q_SPEED; m = &v->ordermap_m; needs = "ordermap"; break;
+    case 6: range = Q_NONE; m = &v->orderspec_m; needs = "orderspectrum"; break;
+    default: break;
+    }
+    if (m && !m->valid)
+        return cmd_fail(ctx, "plot %s: nothing to plot yet (%s first)", kind, needs);
+    if (k == 0 && !ctx->session->signals.n && !ctx->session->imported.ncols)
+        return cmd_fail(ctx, "plot time: no signals yet: run the model (run) or import a file (import)");
+    /* the order lines of an rpm map */
+    double orders[8];
+    const char *order_names[8];
+    char order_text[8][24];
+    int norders = 0;
+    if (k == 4) {
+        const gs_params *p = m->from_run ? &ctx->session->run_params : &ctx->session->params;
+        if (!val[6]) {
+            int z1 = params_int(p, P_Z1), z2 = params_int(p, P_Z2), z3 = params_int(p, P_Z3);
+            orders[0] = z1;
+            order_names[0] = "fm1";
+            orders[1] = 2.0 * z1;
+            order_names[1] = "2fm1";
+            orders[2] = (double)z3 * z1 / z2;
+            order_names[2] = "fm2";
+            norders = m->from_run ? 3 : 0;
+        } else if (strcmp(val[6], "none")) {
+            char list[256];
+            str_copy(list, val[6], sizeof list);
+            for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+                char *end;
+                double o = strtod(tok, &end);
+                if (*end || !(o > 0) || norders == 8)
+                    return cmd_fail(ctx, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'",
+                                    val[6]);
+                snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
+                order_names[norders] = order_text[norders];
+                orders[norders++] = o;
+            }
+        }
+    }
+    plot_job j;
+    if (plot_begin(&j, ctx, kind, val[0], val[4], val[3], val[1], val[2], range) != GS_OK)
+        return GS_ERR;
+    int rc;
+    switch (k) {
+    case 0: rc = plot_time(&j, val[5]); break;
+    case 1: rc = plot_spectrum_like(&j, m, &v->spec, "spectrum", "frequency", freq_unit(m), 1); break;
+    case 2: {
+        char xl[32], yl[32];
+        snprintf(xl, sizeof xl, "time [%s]", time_unit(m));
+        snprintf(yl, sizeof yl, "frequency [%s]", freq_unit(m));
+        rc = plot_map(&j, m, &v->stft, "STFT", xl, yl, freq_unit(m), NULL, 0, NULL);
+        break;
+    }
+    case 3: rc = plot_waterfall(&j); break;
+    case 4: rc = plot_map(&j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
+                          "frequency [Hz]", "Hz", orders, norders, order_names); break;
+    case 5: rc = plot_map(&j, m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
+                          "order", NULL, 0, NULL); break;
+    case 6: rc = plot_spectrum_like(&j, m, &v->orderspec, "order spectrum", "order", "order", 0); break;
+    case 7: rc = plot_stiffness(&j, val[7]); break;
+    default: rc = plot_campbell(&j, val[8]); break;
+    }
+    return plot_end(&j, rc);
+}
+
+const command_def cmd_plot = {
+    "plot", do_plot,
+    "plot KIND [file=PATH] [from=] [to=] [db=on|off] [size=WxH] [signals=LIST] [orders=LIST|none] "
+    "[ecc=LIST] [rpm=LO:HI]",
+    "render a result to PNG through gnuplot",
+    "KIND is time (signals=LIST, default the signal parameter, stacked, from..to\n"
+    "in s), spectrum (the last spectrum, linear or dB, its labelled peaks\n"
+    "annotated; from..to in Hz), stft (colour map time x frequency), waterfall\n"
+    "(the stacked spectra in 3D with hidden lines; from..to in Hz), rpmmap\n"
+    "(colour map rpm x frequency with the order lines of fm1, 2fm1 and fm2, or\n"
+    "orders=LIST, or none; from..to in rpm), ordermap (rpm x order),\n"
+    "orderspectrum, stiffness (stage 1 mesh stiffness over a pinion revolution,\n"
+    "one curve per eccentricity of ecc=LIST, default 0,50,100um: the paper's\n"
+    "Fig. 19) or campbell (damped natural frequencies and the excitation lines\n"
+    "against rpm, rpm=LO:HI).  Colour maps are in dB (the colour bar says re\n"
+    "what, 80 dB deep) unless db=off; line plots follow the view's db.  The\n"
+    "picture is pngcairo, size=1200x800 by default, titled with the session's\n"
+    "key parameters, axes with units.  It goes to file=PATH, or to\n"
+    "<outdir>/<session>-<kind>.png; an older picture there is replaced, a file\n"
+    "that is not a PNG is not (unless overwrite is on).  gnuplot is run as a\n"
+    "child process (GEARSCOPE_GNUPLOT names another program); its errors come\n"
+    "back as 'plot: gnuplot said: ...'.",
+    COMPLETE_FILE, 0,
+};
