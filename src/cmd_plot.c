@@ -570,7 +570,7 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
         rc = set_text(j, "cblabel", cb);
     if (rc == GS_OK)
         rc = gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
-                "5 '#fcfdbf')\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
+                "5 '#fcfdbf')\nset palette maxcolors 48\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
                 "set tics out\n", xlo - 0.5 * dx, xhi + 0.5 * dx, map->y[0], map->y[ny - 1]);
     if (rc == GS_OK)
         rc = db ? gp(j, "set cbrange [%.12g:%.12g]\n", vmax - 80, vmax) : gp(j, "set cbrange [*:*]\n");
