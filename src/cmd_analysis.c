@@ -385,6 +385,7 @@ const command_def cmd_spectrum = {
     "and scaling; the second the strongest bin.  peaks, export spectrum and\n"
     "plot spectrum use the result.  docs/analysis.md has the formulas.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 /* ---- peaks ---------------------------------------------------------------------- */
@@ -486,6 +487,7 @@ const command_def cmd_peaks = {
     "whose speed varies by more than 1 % over the span, is listed unlabelled\n"
     "with a note that says why.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 /* ---- stft and waterfall --------------------------------------------------------------- */
@@ -544,6 +546,7 @@ const command_def cmd_stft = {
     "spectrogram, scipy.signal.stft with boundary=None, padded=False).  The\n"
     "matrix is kept for plot stft and export stft.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 static int do_waterfall(gs_ctx *ctx, int argc, lex_word *argv)
@@ -607,6 +610,7 @@ const command_def cmd_waterfall = {
     "evenly spaced values between its extremes (axis=rpm).  The data of a\n"
     "3D waterfall FFT: plot waterfall draws it, export waterfall writes it.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 /* ---- rpm and order maps ---------------------------------------------------------------- */
@@ -732,6 +736,7 @@ const command_def cmd_rpmmap = {
     "nfft=.  rpm= names the speed signal (default rpm1).  A signal whose\n"
     "speed varies by less than 2 % is refused: the map needs a run-up.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 /* The angle-domain signal of ordermap and orderspectrum. */
@@ -839,6 +844,7 @@ const command_def cmd_ordermap = {
     "below fs/2.  Frames of 1/res revolutions (res= in orders, default 0.5)\n"
     "are transformed as by stft and placed at the speed at their centre.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
@@ -896,6 +902,7 @@ const command_def cmd_orderspectrum = {
     "parameter) against orders of the pinion shaft: order 30 is fm1 with\n"
     "z1 = 30, whatever the speed did.",
     COMPLETE_NONE, 0,
+    NULL,
 };
 
 /* ---- exports ----------------------------------------------------------------------------- */

@@ -32,6 +32,11 @@ static const struct {
     {"orderspectrum", export_orderspectrum},
 };
 
+static const char *const export_whats[] = {
+    "stiffness", "signals", "campbell", "spectrum", "peaks", "stft", "waterfall", "rpmmap", "ordermap",
+    "orderspectrum", NULL,
+};
+
 static int do_export(gs_ctx *ctx, int argc, lex_word *argv)
 {
     const size_t n = sizeof exporters / sizeof exporters[0];
@@ -51,7 +56,8 @@ static int do_export(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_export = {
     "export", do_export,
-    "export stiffness|signals|campbell file=PATH [ecc=LIST] [signals=LIST] [from=] [to=] [rpm=]",
+    "export stiffness|signals|campbell|spectrum|peaks|stft|waterfall|rpmmap|ordermap|orderspectrum "
+    "file=PATH [ecc=LIST] [signals=LIST] [from=] [to=] [rpm=]",
     "write computed data to a CSV file",
     "Writes CSV in the workbench's convention: '#' provenance lines (gearscope\n"
     "and its version, the session, the command, the parameters used), one\n"
@@ -66,8 +72,14 @@ const command_def cmd_export = {
     "export campbell file=PATH [rpm=LO:HI]: the Campbell table, the damped\n"
     "natural frequencies (modes) beside fr1 fr2 fr3, fm1 2fm1 3fm1, fm2 2fm2\n"
     "3fm2 against the pinion speed (default 0 to 1.5 x speed).\n"
+    "export spectrum|peaks|orderspectrum file=PATH: the last view of that\n"
+    "name, freq (or order) and value in its scale, peaks with their labels.\n"
+    "export stft|waterfall|rpmmap|ordermap file=PATH: the matrix in long\n"
+    "format, one row per cell (time or rpm, freq or order, value), with the\n"
+    "command that made the view and its signal and span in the header.\n"
     "An existing file is replaced only if it is a gearscope export (unless\n"
     "overwrite is on).",
     COMPLETE_FILE,
     0,
+    export_whats,
 };

@@ -493,4 +493,5 @@ const command_def cmd_import = {
     "signal's, as in re-imported gearscope exports).  The analysis commands\n"
     "then take signal=NAME.",
     COMPLETE_FILE, 0,
+    NULL,
 };

@@ -95,6 +95,7 @@ const command_def cmd_show = {
     "prints its value, meaning, range, default and source.",
     COMPLETE_SHOW,
     0,
+    NULL,
 };
 
 /* Apply a parameter change to a copy and keep it only if all of it holds. */
@@ -137,6 +138,7 @@ const command_def cmd_set = {
     "command is applied.",
     COMPLETE_SET,
     0,
+    NULL,
 };
 
 static int do_reset(gs_ctx *ctx, int argc, lex_word *argv)
@@ -163,4 +165,5 @@ const command_def cmd_reset = {
     "the defaults of the paper session; without arguments, all of them.",
     COMPLETE_SHOW,
     0,
+    NULL,
 };

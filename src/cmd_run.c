@@ -145,6 +145,7 @@ const command_def cmd_run = {
     "partial.  A run whose signals would exceed maxmem is refused.",
     COMPLETE_NONE,
     0,
+    NULL,
 };
 
 static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
@@ -201,6 +202,7 @@ const command_def cmd_signals = {
     "(import) follow, with their own rate or none.",
     COMPLETE_NONE,
     1,
+    NULL,
 };
 
 static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
@@ -238,6 +240,7 @@ const command_def cmd_modes = {
     "speed the motor's angle is held, which removes the rigid-body mode.",
     COMPLETE_NONE,
     1,
+    NULL,
 };
 
 static const param_id run_params_shown[] = {

@@ -160,6 +160,7 @@ const command_def cmd_stiffness = {
     "whether they are current).",
     COMPLETE_NONE,
     0,
+    NULL,
 };
 
 static const param_id stiffness_params[] = {

@@ -129,6 +129,11 @@ static char **complete(const char *text, int start, int end)
     const command_def *c = command_find(words[0]);
     if (!c)
         return NULL;
+    if (nw == 1 && c->choices) {
+        for (const char *const *w = c->choices; *w; w++)
+            add_candidate(*w);
+        return rl_completion_matches(text, candidate_generator);
+    }
     switch (c->complete) {
     case COMPLETE_COMMAND:
         if (nw == 1) {
