@@ -917,9 +917,18 @@ static const char *value_name(spectrum_scale s, int db)
     return db ? "level" : s == SCALE_PEAK ? "amplitude" : scale_names[s];
 }
 
+/* The start of every view export: file= (nothing else), the view there,
+ * the provenance lines; *path is the file to commit to. */
 static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int argc, lex_word *argv,
-                      csv_doc *d)
+                      csv_doc *d, const char **path)
 {
+    static const char *const keys[] = {"file", NULL};
+    const char *val[1];
+    if (export_options(ctx, what, argc, argv, keys, val) != GS_OK)
+        return GS_ERR;
+    if (!m->valid)
+        return cmd_fail(ctx, "export %s: nothing to export yet (%s first)", what, what);
+    *path = val[0];
     gs_session *s = ctx->session;
     char command[1024], head[64];
     snprintf(head, sizeof head, "export %s", what);
@@ -951,21 +960,16 @@ static int export_spectrum_like(gs_ctx *ctx, int argc, lex_word *argv, const cha
                                 const view_meta *m, const spectrum *sp, const char *xname,
                                 const char *xunit)
 {
-    static const char *const keys[] = {"file", NULL};
-    const char *val[1];
-    if (export_options(ctx, what, argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
-    if (!m->valid)
-        return cmd_fail(ctx, "export %s: nothing to export yet (%s first)", what, what);
     csv_doc d;
-    if (view_begin(ctx, what, m, argc, argv, &d) != GS_OK)
+    const char *path;
+    if (view_begin(ctx, what, m, argc, argv, &d, &path) != GS_OK)
         return GS_ERR;
     char unit[96];
     value_unit(unit, sizeof unit, m->unit, sp->opts.scale, m->db, m->ref, xunit);
     fprintf(d.f, "%s [%s],%s [%s]\n", xname, xunit, value_name(sp->opts.scale, m->db), unit);
     for (size_t k = 0; k < sp->nbins; k++)
         fprintf(d.f, "%.12g,%.9g\n", sp->freq[k], display_value(sp->value[k], sp->opts.scale, m->db, m->ref));
-    return view_commit(ctx, &d, val[0], sp->nbins, what);
+    return view_commit(ctx, &d, path, sp->nbins, what);
 }
 
 int export_spectrum(gs_ctx *ctx, int argc, lex_word *argv)
@@ -984,16 +988,11 @@ int export_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
 
 int export_peaks(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"file", NULL};
-    const char *val[1];
-    if (export_options(ctx, "peaks", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     const analysis_views *v = &ctx->session->views;
     const view_meta *m = &v->peaks_m;
-    if (!m->valid)
-        return cmd_fail(ctx, "export peaks: nothing to export yet (peaks first)");
     csv_doc d;
-    if (view_begin(ctx, "peaks", m, argc, argv, &d) != GS_OK)
+    const char *path;
+    if (view_begin(ctx, "peaks", m, argc, argv, &d, &path) != GS_OK)
         return GS_ERR;
     if (v->labelled)
         fprintf(d.f, "# labels at %.9g rpm, within %.6g Hz\n", m->rpm_mean, v->tol);
@@ -1003,21 +1002,16 @@ int export_peaks(gs_ctx *ctx, int argc, lex_word *argv)
     for (size_t i = 0; i < v->npeaks; i++)
         fprintf(d.f, "%.12g,%.9g,%s\n", v->peaks[i].freq,
                 display_value(v->peaks[i].value, v->spec.opts.scale, m->db, m->ref), v->peaks[i].label);
-    return view_commit(ctx, &d, val[0], v->npeaks, "peaks");
+    return view_commit(ctx, &d, path, v->npeaks, "peaks");
 }
 
 static int export_map(gs_ctx *ctx, int argc, lex_word *argv, const char *what, const view_meta *m,
                       const tf_map *map, const char *xname, const char *xunit, const char *yname,
                       const char *yunit)
 {
-    static const char *const keys[] = {"file", NULL};
-    const char *val[1];
-    if (export_options(ctx, what, argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
-    if (!m->valid)
-        return cmd_fail(ctx, "export %s: nothing to export yet (%s first)", what, what);
     csv_doc d;
-    if (view_begin(ctx, what, m, argc, argv, &d) != GS_OK)
+    const char *path;
+    if (view_begin(ctx, what, m, argc, argv, &d, &path) != GS_OK)
         return GS_ERR;
     char unit[96];
     value_unit(unit, sizeof unit, m->unit, map->opts.scale, m->db, m->ref, yunit);
@@ -1027,7 +1021,7 @@ static int export_map(gs_ctx *ctx, int argc, lex_word *argv, const char *what, c
         for (size_t j = 0; j < map->ny; j++)
             fprintf(d.f, "%.12g,%.12g,%.9g\n", map->x[i], map->y[j],
                     display_value(map->v[i * map->ny + j], map->opts.scale, m->db, m->ref));
-    return view_commit(ctx, &d, val[0], map->nx * map->ny, what);
+    return view_commit(ctx, &d, path, map->nx * map->ny, what);
 }
 
 int export_stft(gs_ctx *ctx, int argc, lex_word *argv)

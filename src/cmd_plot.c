@@ -390,6 +390,22 @@ static int plot_time(plot_job *j, const char *signals)
     return rc;
 }
 
+/* The bins [*k0, *k1) of an ascending axis inside from= .. to=. */
+static int axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1)
+{
+    double a = isnan(j->from) ? axis[0] : j->from, b = isnan(j->to) ? axis[n - 1] : j->to;
+    *k0 = 0;
+    *k1 = n;
+    while (*k0 < n && axis[*k0] < a)
+        (*k0)++;
+    while (*k1 > *k0 && axis[*k1 - 1] > b)
+        (*k1)--;
+    if (*k1 < *k0 + 2)
+        return jfail(j, "plot %s: from= and to= hold fewer than 2 bins of %.6g .. %.6g %s", j->kind, axis[0],
+                     axis[n - 1], unit);
+    return GS_OK;
+}
+
 /* ---- spectrum -------------------------------------------------------------------- */
 
 static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
@@ -398,15 +414,9 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
     gs_session *s = j->ctx->session;
     const analysis_views *v = &s->views;
     int db = j->db_given ? j->db : m->db;
-    double a = isnan(j->from) ? sp->freq[0] : j->from, b = isnan(j->to) ? sp->freq[sp->nbins - 1] : j->to;
-    size_t k0 = 0, k1 = sp->nbins;
-    while (k0 < sp->nbins && sp->freq[k0] < a)
-        k0++;
-    while (k1 > k0 && sp->freq[k1 - 1] > b)
-        k1--;
-    if (k1 < k0 + 2)
-        return jfail(j, "plot %s: from= and to= hold fewer than 2 bins of 0 .. %.6g %s", j->kind,
-                        sp->freq[sp->nbins - 1], xunit);
+    size_t k0, k1;
+    if (axis_range(j, sp->freq, sp->nbins, xunit, &k0, &k1) != GS_OK)
+        return GS_ERR;
     /* the maximum of each pixel column: every peak stays */
     size_t cols = (size_t)j->width, n = k1 - k0, pts = n <= 2 * cols ? n : cols;
     double *buf = malloc(2 * pts * sizeof *buf);
@@ -605,14 +615,9 @@ static int plot_waterfall(plot_job *j)
     const view_meta *m = &v->wf_m;
     const tf_map *w = &v->wf;
     int db = j->db_given ? j->db : m->db;
-    double a = isnan(j->from) ? w->y[0] : j->from, b = isnan(j->to) ? w->y[w->ny - 1] : j->to;
-    size_t k0 = 0, k1 = w->ny;
-    while (k0 < w->ny && w->y[k0] < a)
-        k0++;
-    while (k1 > k0 && w->y[k1 - 1] > b)
-        k1--;
-    if (k1 < k0 + 2)
-        return jfail(j, "plot waterfall: from= and to= hold fewer than 2 bins");
+    size_t k0, k1;
+    if (axis_range(j, w->y, w->ny, freq_unit(m), &k0, &k1) != GS_OK)
+        return GS_ERR;
     /* hidden lines need a grid: every slice on the same columns, each the
      * maximum of its bins (at most 400 per slice) */
     size_t n = k1 - k0, pts = n < 400 ? n : 400;
