@@ -926,10 +926,14 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
     const char *val[1];
     if (export_options(ctx, what, argc, argv, keys, val) != GS_OK)
         return GS_ERR;
+    gs_session *s = ctx->session;
     if (!m->valid)
         return cmd_fail(ctx, "export %s: nothing to export yet (%s first)", what, what);
+    /* its provenance would name the present run's parameters: refuse */
+    if (m->serial != s->signals_serial)
+        return cmd_fail(ctx, "export %s: the %s is of earlier signals than the present ones; compute it "
+                        "again (%s)", what, what, what);
     *path = val[0];
-    gs_session *s = ctx->session;
     char command[1024], head[64];
     snprintf(head, sizeof head, "export %s", what);
     csv_command_line(command, sizeof command, head, argc, argv);
@@ -942,8 +946,7 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
     if (!m->from_run)
         fprintf(d->f, "# imported: %s\n", m->origin);
     fprintf(d->f, "# view: %s\n", m->command);
-    fprintf(d->f, "# signal: %s over %.9g .. %.9g %s%s\n", m->signal, m->from, m->to, time_unit(m),
-            m->serial != s->signals_serial ? " (of earlier signals than the present ones)" : "");
+    fprintf(d->f, "# signal: %s over %.9g .. %.9g %s\n", m->signal, m->from, m->to, time_unit(m));
     return GS_OK;
 }
 

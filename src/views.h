@@ -2,9 +2,10 @@
  * for peaks, export and plot; and the signals imported from files.
  *
  * Each view carries what made it (signal, unit, span, display choices,
- * the command line) and the serial of the signals it was computed from,
- * so a view of an older run is reported as such, never passed off as the
- * current one.  Plain data: the commands fill it, views_free frees it. */
+ * the command line) and the serial of the signals it was computed from:
+ * status reports a view of older signals as such, and export and plot
+ * refuse it (their provenance and titles name the present run), so it is
+ * never passed off as the current one.  Plain data: the commands fill it, views_free frees it. */
 #ifndef VIEWS_H
 #define VIEWS_H
 
