@@ -272,7 +272,7 @@ static void meta_fill(gs_ctx *ctx, view_meta *m, const signal_view *sv, double f
     m->to = to;
     m->db = o->db;
     m->ref = o->ref;
-    m->serial = ctx->session->signals_serial;
+    m->serial = sv->from_run ? ctx->session->run_serial : ctx->session->import_serial;
     if (!sv->from_run)
         str_copy(m->origin, ctx->session->imported.path, sizeof m->origin);
     csv_command_line(m->command, sizeof m->command, cmd, argc, argv);
@@ -930,7 +930,7 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
     if (!m->valid)
         return cmd_fail(ctx, "export %s: nothing to export yet (%s first)", what, what);
     /* its provenance would name the present run's parameters: refuse */
-    if (m->serial != s->signals_serial)
+    if (!view_current(s, m))
         return cmd_fail(ctx, "export %s: the %s is of earlier signals than the present ones; compute it "
                         "again (%s)", what, what, what);
     *path = val[0];

@@ -460,7 +460,7 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         memcpy(im->units[i], b.units[i], sizeof im->units[i]);
         im->col[i] = b.col[i];
     }
-    s->signals_serial++;
+    s->import_serial++;
     char names[512] = "";
     for (size_t i = 0; i < b.ncols; i++)
         if (strlen(names) + strlen(b.names[i]) + 2 < sizeof names)

@@ -107,7 +107,7 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
         if (views[i].m->valid)
             fprintf(ctx->out, "%-9s %s of %s over %.6g .. %.6g%s\n", views[i].what, views[i].m->command,
                     views[i].m->signal, views[i].m->from, views[i].m->to,
-                    views[i].m->serial == s->signals_serial ? "" : " (of earlier signals: recompute it)");
+                     view_current(s, views[i].m) ? "" : " (of earlier signals: recompute it)");
     return GS_OK;
 }
 

@@ -821,7 +821,7 @@ static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
     if (m && !m->valid)
         return cmd_fail(ctx, "plot %s: nothing to plot yet (%s first)", kind, needs);
     /* its title would name the present run's parameters: refuse */
-    if (m && m->serial != ctx->session->signals_serial)
+    if (m && !view_current(ctx->session, m))
         return cmd_fail(ctx, "plot %s: the %s is of earlier signals than the present ones; compute it again "
                         "(%s)", kind, needs, needs);
     if (k == 0 && !ctx->session->signals.n && !ctx->session->imported.ncols)

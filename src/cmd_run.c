@@ -111,7 +111,7 @@ static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
     s->signals = sig;
     s->run_params = p;
     s->run_base = s->params;
-    s->signals_serial++;
+    s->run_serial++;
 
     if (r.why[0])
         fprintf(ctx->out, "solver: %s chosen by auto, %s\n", r.solver, r.why);

@@ -29,7 +29,8 @@ typedef struct gs_session {
     signal_set signals;         /* the last run's signals (n = 0: none) */
     gs_params run_params;       /* the parameters that run used (with its options) */
     gs_params run_base;         /* the session's parameters when it ran */
-    unsigned signals_serial;    /* counts runs and imports: views name theirs */
+    unsigned run_serial;        /* counts runs ... */
+    unsigned import_serial;     /* ... and imports: a view names the one it came from */
     imported_set imported;      /* signals read from a file (import) */
     analysis_views views;       /* the last spectrum, peaks, maps */
 } gs_session;
@@ -50,6 +51,12 @@ int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e)
  * allowed.  On error the message starts with "FILE:LINE: " and *out is
  * untouched. */
 int session_load(const char *path, gs_params *out, gs_err *e);
+
+/* Is a view computed from the signals the session holds now? */
+static inline int view_current(const gs_session *s, const view_meta *m)
+{
+    return m->serial == (m->from_run ? s->run_serial : s->import_serial);
+}
 
 /* The session name a file gives: its base name without ".gss". */
 void session_name_from_path(const char *path, char *name, size_t n);
