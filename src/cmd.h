@@ -50,6 +50,8 @@ typedef struct command_def {
     const char *details;    /* paragraphs for `help CMD` and the man page */
     completion_kind complete;
     int no_args;            /* refuse any argument: "NAME takes no arguments" */
+    const char *const *choices;  /* the first word's choices (plot's kinds, export's
+                                    families): completion reads them, NULL-terminated */
 } command_def;
 
 extern const command_def *const command_table[];   /* NULL-terminated */
