@@ -22,7 +22,7 @@ LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.c=$(B)/unit/%.o)
 
-.PHONY: all check demo bench install uninstall clean deps
+.PHONY: all check demo bench gallery install uninstall clean deps
 all: gearscope man/gearscope.1
 
 deps:
@@ -34,6 +34,15 @@ $(B)/unit/%.o: tests/unit/%.c | $(B)/unit
 	$(CC) $(CPPFLAGS) $(CFLAGS) -Isrc -c -o $@ $<
 $(B) $(B)/unit:
 	mkdir -p $@
+
+# The analysis module's loops vectorise at -O3; -fno-math-errno lets sqrt
+# vectorise too (errno is never read there), -fno-trapping-math the clamps
+# (FP exception flags are never read either).  No -ffast-math: NaN, inf and
+# the order of every sum stay as written.  Its work is shared among POSIX
+# threads (OMP_NUM_THREADS; glibc's own, no other package), so every
+# program linking the library links with -pthread.
+$(B)/analysis.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -pthread
+LDLIBS   += -pthread
 
 $(B)/libgearscope.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
@@ -61,6 +70,10 @@ check: deps
 demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh tools/demo.sh
+
+gallery: deps
+	@$(MAKE) --no-print-directory all
+	@sh tools/gallery.sh
 
 bench: deps
 	@$(MAKE) --no-print-directory all

@@ -1,23 +1,320 @@
-/* analysis.c - see analysis.h; the formulas are in docs/analysis.md. */
+/* analysis.c - see analysis.h; the formulas are in docs/analysis.md.
+ *
+ * Speed: the Makefile builds this file with -O3 -fno-math-errno
+ * -fno-trapping-math (so that the loops below, sqrt and the clamps
+ * included, vectorise; no -ffast-math).  The analyses share their work
+ * among analysis_threads() threads (below), and only independent outputs:
+ * STFT and map frames, Welch segment transforms (each into its own row, the
+ * rows added afterwards in segment order), angle samples and decimation
+ * outputs.  No sum is split between threads, so the results are the same,
+ * bit for bit, whatever the number of threads (and whichever clone of the
+ * hot loops runs, below). */
+#define _GNU_SOURCE             /* sched_getaffinity */
 #include "analysis.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 #include <fftw3.h>
 
 #define PI 3.14159265358979323846
 
+/* The hot loops are also compiled for AVX2 and picked at run time (GCC's
+ * target_clones, on x86-64 with glibc's ifunc).  No clone contracts a*b+c
+ * into an FMA (ISO C mode: -ffp-contract=off) or reorders a sum, so every
+ * clone gives the same numbers, bit for bit; only the vector width differs.
+ * (-DHOT_CLONES= builds without them, for the sanitizers, whose run time
+ * the resolvers would run before.) */
+#if !defined(HOT_CLONES) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__GLIBC__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define HOT_CLONES __attribute__((target_clones("avx2", "default")))
+#define HOT_CLONES_AVX2 1
+#endif
+#endif
+#ifndef HOT_CLONES
+#define HOT_CLONES
+#endif
+
+/* VW doubles as one value (the vector extension of GCC and clang), loaded
+ * from any address: 4 (a ymm register) where the hot loops have an AVX2
+ * clone, else 2, the width every x86-64 (SSE2) and ARM64 CPU has.  Its
+ * operations are the scalar ones lane by lane, so partial sums kept in the
+ * lanes give the numbers of as many scalar ones, whatever VW.  (Vectors
+ * wider than the CPU's registers are kept in memory: the default clone,
+ * which x86-64 CPUs without AVX2 run, is slower for it than a build with
+ * -DHOT_CLONES= would be: 19 against 11 ms for the benchmark's
+ * order_resample, 34 before any of this.) */
+#if defined(__GNUC__)
+#define HAVE_VD 1
+#ifdef HOT_CLONES_AVX2
+#define VW 4
+#else
+#define VW 2
+#endif
+typedef double vd __attribute__((vector_size(VW * 8), aligned(8), may_alias));
+#define LDV(p) (*(const vd *)(p))
+#endif
+
+/* ---- threads ------------------------------------------------------------ */
+
+/* Work (samples transformed or output taps) below which a call stays on
+ * one thread: waking the others would cost more than it saves. */
+#define PARALLEL_MIN_WORK 65536
+#define THREADS_MAX 64
+
+/* OMP_NUM_THREADS when it is set to a positive number (the first of a
+ * list), else the CPUs this process may run on; read once. */
+int analysis_threads(void)
+{
+    static int count;
+    if (count)
+        return count;
+    long n = 0;
+    const char *env = getenv("OMP_NUM_THREADS");
+    if (env) {
+        char *end;
+        n = strtol(env, &end, 10);
+        if (end == env || n < 1)
+            n = 0;
+    }
+#ifdef __linux__
+    cpu_set_t set;
+    if (!n && sched_getaffinity(0, sizeof set, &set) == 0)
+        n = CPU_COUNT(&set);
+#endif
+    if (!n)
+        n = sysconf(_SC_NPROCESSORS_ONLN);
+    count = n < 1 ? 1 : n > THREADS_MAX ? THREADS_MAX : (int)n;
+    return count;
+}
+
+/* A pool of workers (started at the first call that wants them, kept until
+ * analysis_cleanup) that share a job's items with the calling thread:
+ * runs of items are claimed by whoever comes first, by an atomic counter,
+ * and the items are independent, so who computes which changes nothing.
+ * A job waits only for the workers that joined it, not for those that had
+ * no CPU to wake up on: on a busy machine a job falls back to the calling
+ * thread's speed instead of waiting a scheduler slice for every job (a
+ * fork-join team, OpenMP's, waits for all its threads at every join: with
+ * two CPU-bound processes beside it on a 2-CPU VM, a 0.6 ms STFT took
+ * 12 ms and a 0.45 ms spectrum 24 ms; this pool, 0.6 and 0.45).  Worker
+ * w (0 the calling thread) uses the buffers of index w. */
+typedef void (*job_fn)(void *ctx, size_t item, int worker);
+
+static struct {
+    pthread_mutex_t mu;
+    pthread_cond_t wake, done;
+    int started;                /* workers 1 .. started run */
+    pthread_t tid[THREADS_MAX];
+    unsigned long gen;          /* the job's number */
+    int open;                   /* the job takes workers */
+    int width;                  /* workers below it may join */
+    atomic_int active;          /* workers in the job (changed under mu) */
+    int stop;
+    job_fn fn;
+    void *ctx;
+    size_t items;
+    atomic_size_t next;         /* the next item to claim */
+    atomic_ulong posted;        /* gen, for the workers spinning */
+    int forked_handler;
+} pool = {.mu = PTHREAD_MUTEX_INITIALIZER, .wake = PTHREAD_COND_INITIALIZER,
+          .done = PTHREAD_COND_INITIALIZER};
+
+/* Claim and run items until none is left: runs of consecutive items, each
+ * a 2 width-th of what remains (so that each thread works along the
+ * arrays, and the last items still balance). */
+static void pool_items(job_fn fn, void *ctx, size_t items, int width, int worker)
+{
+    size_t cur = atomic_load_explicit(&pool.next, memory_order_relaxed);
+    while (cur < items) {
+        size_t take = (items - cur) / (2 * (size_t)width);
+        take = take < 1 ? 1 : take;
+        if (!atomic_compare_exchange_weak_explicit(&pool.next, &cur, cur + take, memory_order_relaxed,
+                                                   memory_order_relaxed))
+            continue;           /* cur is the counter's value now */
+        for (size_t i = cur; i < cur + take; i++)
+            fn(ctx, i, worker);
+        cur = atomic_load_explicit(&pool.next, memory_order_relaxed);
+    }
+}
+
+/* How long a worker stays awake after a job, watching for the next: an
+ * analysis is often several jobs in a row, and waking a sleeping thread
+ * costs tens of microseconds. */
+#define SPIN_NS 300000L
+
+static void cpu_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+static long now_ns(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (long)t.tv_sec * 1000000000L + t.tv_nsec;
+}
+
+static void spin_for_job(unsigned long seen)
+{
+    const long until = now_ns() + SPIN_NS;
+    do {
+        for (int k = 0; k < 64; k++) {
+            if (atomic_load_explicit(&pool.posted, memory_order_relaxed) != seen)
+                return;
+            cpu_relax();
+        }
+    } while (now_ns() < until);
+}
+
+static void *pool_worker(void *arg)
+{
+    const int id = (int)(intptr_t)arg;
+    unsigned long seen = 0;
+    pthread_mutex_lock(&pool.mu);
+    for (;;) {
+        if (!pool.stop && !(pool.open && pool.gen != seen && id < pool.width)) {
+            pthread_mutex_unlock(&pool.mu);
+            spin_for_job(seen);
+            pthread_mutex_lock(&pool.mu);
+        }
+        while (!pool.stop && !(pool.open && pool.gen != seen && id < pool.width))
+            pthread_cond_wait(&pool.wake, &pool.mu);
+        if (pool.stop)
+            break;
+        seen = pool.gen;
+        atomic_fetch_add_explicit(&pool.active, 1, memory_order_relaxed);
+        job_fn fn = pool.fn;
+        void *ctx = pool.ctx;
+        size_t items = pool.items;
+        int width = pool.width;
+        pthread_mutex_unlock(&pool.mu);
+        pool_items(fn, ctx, items, width, id);
+        pthread_mutex_lock(&pool.mu);
+        if (atomic_fetch_sub_explicit(&pool.active, 1, memory_order_release) == 1)
+            pthread_cond_signal(&pool.done);
+    }
+    pthread_mutex_unlock(&pool.mu);
+    return NULL;
+}
+
+/* In a child of fork() only the forking thread exists. */
+static void pool_after_fork(void)
+{
+    pthread_mutex_init(&pool.mu, NULL);
+    pthread_cond_init(&pool.wake, NULL);
+    pthread_cond_init(&pool.done, NULL);
+    pool.started = pool.open = pool.stop = 0;
+    atomic_store(&pool.active, 0);
+}
+
+/* Workers 1 .. nt-1, started if need be (with every signal blocked: the
+ * program's handlers run on its own threads); the count running. */
+static int pool_start(int nt)
+{
+    if (!pool.forked_handler) {
+        pthread_atfork(NULL, NULL, pool_after_fork);
+        pool.forked_handler = 1;
+    }
+    if (pool.started >= nt - 1)
+        return pool.started;
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    while (pool.started < nt - 1) {
+        const int id = pool.started + 1;
+        if (pthread_create(&pool.tid[id], NULL, pool_worker, (void *)(intptr_t)id) != 0)
+            break;
+        pool.started = id;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return pool.started;
+}
+
+/* fn(ctx, i, worker) for every item i < items, on up to nt threads. */
+static void run_job(int nt, size_t items, job_fn fn, void *ctx)
+{
+    if (nt < 2 || items < 2 || pool_start(nt) < 1) {
+        for (size_t i = 0; i < items; i++)
+            fn(ctx, i, 0);
+        return;
+    }
+    pthread_mutex_lock(&pool.mu);
+    pool.fn = fn;
+    pool.ctx = ctx;
+    pool.items = items;
+    atomic_store_explicit(&pool.next, 0, memory_order_relaxed);
+    pool.width = nt;
+    pool.gen++;
+    pool.open = 1;
+    atomic_store_explicit(&pool.posted, pool.gen, memory_order_relaxed);
+    pthread_cond_broadcast(&pool.wake);
+    pthread_mutex_unlock(&pool.mu);
+    pool_items(fn, ctx, items, nt, 0);
+    pthread_mutex_lock(&pool.mu);
+    pool.open = 0;              /* no one joins now: active only falls */
+    if (atomic_load_explicit(&pool.active, memory_order_acquire) > 0) {
+        /* the last workers are about to finish: wait on the CPU first, so
+         * as not to give it away (to another process) and wait for it */
+        pthread_mutex_unlock(&pool.mu);
+        const long until = now_ns() + SPIN_NS;
+        while (atomic_load_explicit(&pool.active, memory_order_acquire) > 0 && now_ns() < until)
+            for (int k = 0; k < 64; k++)
+                cpu_relax();
+        pthread_mutex_lock(&pool.mu);
+    }
+    while (atomic_load_explicit(&pool.active, memory_order_relaxed) > 0)
+        pthread_cond_wait(&pool.done, &pool.mu);
+    pthread_mutex_unlock(&pool.mu);
+}
+
+static void pool_stop(void)
+{
+    pthread_mutex_lock(&pool.mu);
+    pool.stop = 1;
+    pthread_cond_broadcast(&pool.wake);
+    pthread_mutex_unlock(&pool.mu);
+    for (int id = 1; id <= pool.started; id++)
+        pthread_join(pool.tid[id], NULL);
+    pool.started = 0;
+    pool.stop = 0;
+}
+
+/* The threads for `work` units (samples transformed, taps applied). */
+static int threads_for(size_t work)
+{
+    return work >= PARALLEL_MIN_WORK ? analysis_threads() : 1;
+}
+
 /* ---- FFTW plans, one per length, kept ---------------------------------- */
 
 typedef struct fft_plan {
     size_t n;
-    double *in;
-    fftw_complex *out;
     fftw_plan plan;
     unsigned long used;
+    /* buffers: in[0], out[0] the plan's own, the others for more threads
+     * (fftw_execute_dft_r2c on the shared plan is thread-safe; the buffers
+     * come from fftw_malloc, with the alignment the plan was made for) */
+    int nbuf;
+    double *in[THREADS_MAX];
+    fftw_complex *out[THREADS_MAX];
+    /* the window last asked for at this length, and its sums */
+    int wkind;              /* -1: none yet */
+    double *w, s1, s2;
 } fft_plan;
 
 #define PLANS_MAX 12
@@ -28,9 +325,30 @@ static void plan_drop(fft_plan *p)
 {
     if (p->plan)
         fftw_destroy_plan(p->plan);
-    fftw_free(p->in);
-    fftw_free(p->out);
+    for (int t = 0; t < p->nbuf; t++) {
+        fftw_free(p->in[t]);
+        fftw_free(p->out[t]);
+    }
+    free(p->w);
     memset(p, 0, sizeof *p);
+}
+
+/* Buffers for nt threads (at least the plan's own); 0 when out of memory. */
+static int plan_buffers(fft_plan *p, int nt)
+{
+    while (p->nbuf < nt) {
+        double *in = fftw_malloc(p->n * sizeof *in);
+        fftw_complex *out = fftw_malloc((p->n / 2 + 1) * sizeof *out);
+        if (!in || !out) {
+            fftw_free(in);
+            fftw_free(out);
+            return 0;
+        }
+        p->in[p->nbuf] = in;
+        p->out[p->nbuf] = out;
+        p->nbuf++;
+    }
+    return 1;
 }
 
 /* The kept plan for length n, or a new one in the least recently used
@@ -49,22 +367,22 @@ static fft_plan *plan_for(size_t n, gs_err *e)
             slot = &plans[i];
     }
     plan_drop(slot);
-    slot->in = fftw_malloc(n * sizeof *slot->in);
-    slot->out = fftw_malloc((n / 2 + 1) * sizeof *slot->out);
-    if (slot->in && slot->out)
-        slot->plan = fftw_plan_dft_r2c_1d((int)n, slot->in, slot->out, FFTW_ESTIMATE);
+    slot->n = n;
+    slot->wkind = -1;
+    if (plan_buffers(slot, 1))
+        slot->plan = fftw_plan_dft_r2c_1d((int)n, slot->in[0], slot->out[0], FFTW_ESTIMATE);
     if (!slot->plan) {
         plan_drop(slot);
         gs_fail(e, "out of memory for an FFT of %zu points", n);
         return NULL;
     }
-    slot->n = n;
     slot->used = ++plan_clock;
     return slot;
 }
 
 void analysis_cleanup(void)
 {
+    pool_stop();
     for (int i = 0; i < PLANS_MAX; i++)
         plan_drop(&plans[i]);
     fftw_cleanup();
@@ -98,17 +416,26 @@ void window_fill(window_kind w, size_t n, double *out)
     }
 }
 
+/* S1 = sum w, S2 = sum w^2, summed in order */
+static void window_sums(const double *w, size_t n, double *s1, double *s2)
+{
+    double a = 0, b = 0;
+    for (size_t i = 0; i < n; i++) {
+        a += w[i];
+        b += w[i] * w[i];
+    }
+    *s1 = a;
+    *s2 = b;
+}
+
 double window_enbw(window_kind w, size_t n)
 {
     double *buf = malloc(n * sizeof *buf);
     if (!buf)
         return NAN;
     window_fill(w, n, buf);
-    double s1 = 0, s2 = 0;
-    for (size_t i = 0; i < n; i++) {
-        s1 += buf[i];
-        s2 += buf[i] * buf[i];
-    }
+    double s1, s2;
+    window_sums(buf, n, &s1, &s2);
     free(buf);
     return (double)n * s2 / (s1 * s1);
 }
@@ -118,19 +445,17 @@ double window_enbw(window_kind w, size_t n)
 /* What every segment transform needs, set up once per call. */
 typedef struct segmenter {
     size_t nfft, nbins, step;
-    double *w;
+    const double *w;        /* the plan's cached window */
+    double s1, s2;
     double denom;           /* S1^2, or fs S2 for psd */
     fft_plan *plan;
+    int nt;                 /* threads, each with its buffers */
     spectrum_opts opts;
 } segmenter;
 
-static void segmenter_free(segmenter *g)
-{
-    free(g->w);
-    g->w = NULL;
-}
 
-static int segmenter_init(segmenter *g, size_t nfft, double fs, const spectrum_opts *o, gs_err *e)
+static int segmenter_init(segmenter *g, size_t nfft, double fs, const spectrum_opts *o, size_t frames,
+                          gs_err *e)
 {
     memset(g, 0, sizeof *g);
     g->opts = *o;
@@ -138,58 +463,121 @@ static int segmenter_init(segmenter *g, size_t nfft, double fs, const spectrum_o
     g->nbins = nfft / 2 + 1;
     size_t ov = (size_t)llround(o->overlap * (double)nfft);
     g->step = ov < nfft ? nfft - ov : 1;
-    g->w = malloc(nfft * sizeof *g->w);
-    if (!g->w)
-        return gs_fail(e, "out of memory for a window of %zu points", nfft);
-    window_fill(o->window, nfft, g->w);
-    double s1 = 0, s2 = 0;
-    for (size_t i = 0; i < nfft; i++) {
-        s1 += g->w[i];
-        s2 += g->w[i] * g->w[i];
-    }
-    g->denom = o->scale == SCALE_PSD ? fs * s2 : s1 * s1;
-    g->plan = plan_for(nfft, e);
-    if (!g->plan) {
-        segmenter_free(g);
+    fft_plan *p = plan_for(nfft, e);
+    if (!p)
         return GS_ERR;
+    if (p->wkind != (int)o->window) {
+        if (!p->w)
+            p->w = malloc(nfft * sizeof *p->w);
+        if (!p->w)
+            return gs_fail(e, "out of memory for a window of %zu points", nfft);
+        window_fill(o->window, nfft, p->w);
+        window_sums(p->w, nfft, &p->s1, &p->s2);
+        p->wkind = (int)o->window;
     }
+    g->plan = p;
+    g->w = p->w;
+    g->s1 = p->s1;
+    g->s2 = p->s2;
+    g->denom = o->scale == SCALE_PSD ? fs * p->s2 : p->s1 * p->s1;
+    size_t work = frames * nfft;
+    g->nt = threads_for(frames > 1 ? work : 0);
+    if ((size_t)g->nt > frames)
+        g->nt = frames ? (int)frames : 1;
+    if (!plan_buffers(p, g->nt))
+        return gs_fail(e, "out of memory for FFT buffers of %zu points", nfft);
     return GS_OK;
 }
 
-/* Add the one-sided power-like values q_k = c_k |X_k|^2 / denom of the
- * segment x[0..nfft-1] to acc (c_k = 2 but at DC and Nyquist). */
-static void segment_add(const segmenter *g, const double *x, double *acc)
+/* The mean of x[0..n-1], in 8 interleaved partial sums (so that the
+ * additions need not wait for each other). */
+static inline __attribute__((always_inline)) double mean_of(const double *restrict x, size_t n)
+{
+    size_t i = 0;
+#ifdef HAVE_VD
+    vd acc[8 / VW] = {{0}};
+    for (; i + 8 <= n; i += 8)
+        for (int q = 0; q < 8 / VW; q++)
+            acc[q] += LDV(x + i + q * VW);
+    double s[8];
+    for (int l = 0; l < 8; l++)
+        s[l] = acc[l / VW][l % VW];
+#else
+    double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (; i + 8 <= n; i += 8)
+        for (int l = 0; l < 8; l++)
+            s[l] += x[i + l];
+#endif
+    double t = 0;
+    for (; i < n; i++)
+        t += x[i];
+    return ((((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + t) / (double)n;
+}
+
+/* The transform of the segment x[0..nfft-1], its mean removed (detrend)
+ * and windowed, in the buffers in (scratch) and X. */
+static inline __attribute__((always_inline)) void segment_fft(const segmenter *g, const double *restrict x,
+                                                              double *restrict in, fftw_complex *restrict X)
 {
     const size_t n = g->nfft;
-    double mean = 0;
-    if (g->opts.detrend) {
-        for (size_t i = 0; i < n; i++)
-            mean += x[i];
-        mean /= (double)n;
-    }
-    double *in = g->plan->in;
+    const double *restrict w = g->w;
+    const double mean = g->opts.detrend ? mean_of(x, n) : 0;
     for (size_t i = 0; i < n; i++)
-        in[i] = (x[i] - mean) * g->w[i];
-    fftw_execute(g->plan->plan);
-    const fftw_complex *X = g->plan->out;
-    for (size_t k = 0; k < g->nbins; k++) {
-        double c = (k == 0 || (n % 2 == 0 && k == n / 2)) ? 1 : 2;
-        acc[k] += c * (X[k][0] * X[k][0] + X[k][1] * X[k][1]) / g->denom;
+        in[i] = (x[i] - mean) * w[i];
+    fftw_execute_dft_r2c(g->plan->plan, in, X);
+}
+
+/* The scale's values from the bins' |X_k|^2 times f: f_edge at DC and (nfft
+ * even) Nyquist, f_in between; the amplitude scales take the square root.
+ * With P_k = c_k |X_k|^2 / S1^2 (c_k = 1 at the edges, else 2): peak
+ * sqrt(c_k P_k), f = c_k^2 / S1^2; rms sqrt(P_k), f = c_k / S1^2; power P_k,
+ * f = c_k / S1^2; psd c_k |X_k|^2 / (fs S2), f = c_k / (fs S2) (denom).
+ * `per` divides further (the segments averaged). */
+typedef struct bin_scale {
+    double f_edge, f_in;
+    int root;
+    size_t inner_end;       /* bins 1 .. inner_end - 1 are the inner ones */
+} bin_scale;
+
+static bin_scale scale_of(const segmenter *g, double per)
+{
+    bin_scale b;
+    double c = g->opts.scale == SCALE_PEAK ? 4 : 2;
+    b.f_edge = 1 / (g->denom * per);
+    b.f_in = c / (g->denom * per);
+    b.root = g->opts.scale == SCALE_PEAK || g->opts.scale == SCALE_RMS;
+    b.inner_end = g->nfft % 2 == 0 ? g->nbins - 1 : g->nbins;
+    return b;
+}
+
+static void scale_edges(const bin_scale *b, size_t nbins, const double *p, double *out)
+{
+    out[0] = b->root ? sqrt(p[0] * b->f_edge) : p[0] * b->f_edge;
+    if (b->inner_end < nbins) {
+        size_t k = nbins - 1;
+        out[k] = b->root ? sqrt(p[k] * b->f_edge) : p[k] * b->f_edge;
     }
 }
 
-/* q (already averaged) to the scale's values, in place. */
-static void finish_scale(double *q, size_t nbins, size_t nfft, spectrum_scale scale)
+/* One frame's values, each written once, from its transform X (re, im
+ * interleaved). */
+static inline __attribute__((always_inline)) void frame_values(const bin_scale *b, const double *restrict X,
+                                                               size_t nbins, double *restrict row)
 {
-    for (size_t k = 0; k < nbins; k++) {
-        double c = (k == 0 || (nfft % 2 == 0 && k == nfft / 2)) ? 1 : 2;
-        switch (scale) {
-        case SCALE_PEAK: q[k] = sqrt(c * q[k]); break;
-        case SCALE_RMS: q[k] = sqrt(q[k]); break;
-        case SCALE_POWER:
-        case SCALE_PSD: break;
-        }
-    }
+    const double f = b->f_in;
+    const size_t ke = b->inner_end;
+    const size_t last = nbins - 1;
+    const double p0 = X[0] * X[0] + X[1] * X[1];
+    const double pn = ke < nbins ? X[2 * last] * X[2 * last] + X[2 * last + 1] * X[2 * last + 1] : 0;
+    if (b->root)
+        for (size_t k = 1; k < ke; k++)
+            row[k] = sqrt((X[2 * k] * X[2 * k] + X[2 * k + 1] * X[2 * k + 1]) * f);
+    else
+        for (size_t k = 1; k < ke; k++)
+            row[k] = (X[2 * k] * X[2 * k] + X[2 * k + 1] * X[2 * k + 1]) * f;
+    row[0] = b->root ? sqrt(p0 * b->f_edge) : p0 * b->f_edge;
+    if (ke < nbins)
+        row[last] = b->root ? sqrt(pn * b->f_edge) : pn * b->f_edge;
 }
 
 static int check_opts(size_t n, size_t nfft, const spectrum_opts *o, gs_err *e)
@@ -215,6 +603,68 @@ void spectrum_free(spectrum *s)
     s->nbins = 0;
 }
 
+/* Segments s0 .. s1-1: their |X_k|^2 added to acc, in segment order, or
+ * (write, one segment) written there. */
+HOT_CLONES static void welch_run(const segmenter *g, const double *x, size_t s0, size_t s1, double *in,
+                                 fftw_complex *X, double *restrict acc, int write)
+{
+    const size_t nb = g->nbins;
+    const double *restrict c = (const double *)X;
+    for (size_t s = s0; s < s1; s++) {
+        segment_fft(g, x + s * g->step, in, X);
+        if (write)
+            for (size_t k = 0; k < nb; k++)
+                acc[k] = c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1];
+        else
+            for (size_t k = 0; k < nb; k++)
+                acc[k] += c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1];
+    }
+}
+
+HOT_CLONES static void rows_add(double *restrict a, const double *restrict p, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        a[k] += p[k];
+}
+
+/* The jobs of a multi-threaded Welch average. */
+#define WELCH_CHUNK 512
+typedef struct welch_job {
+    const segmenter *g;
+    const double *x;
+    double *rows, *sum;
+    size_t s0, cnt;             /* the block: segments s0 .. s0 + cnt - 1 */
+} welch_job;
+
+static void welch_rows_item(void *ctx, size_t b, int w)
+{
+    const welch_job *j = ctx;
+    welch_run(j->g, j->x, j->s0 + b, j->s0 + b + 1, j->g->plan->in[w], j->g->plan->out[w],
+              j->rows + b * j->g->nbins, 1);
+}
+
+static void welch_add_item(void *ctx, size_t c, int w)
+{
+    (void)w;
+    const welch_job *j = ctx;
+    const size_t nb = j->g->nbins, k0 = c * WELCH_CHUNK, k1 = k0 + WELCH_CHUNK < nb ? k0 + WELCH_CHUNK : nb;
+    for (size_t b = 0; b < j->cnt; b++)
+        rows_add(j->sum + k0, j->rows + b * nb + k0, k1 - k0);
+}
+
+/* Segments transformed at a time, each into its own |X_k|^2 row (about
+ * 4 MiB of rows, at least one per thread), then added to the sums in
+ * segment order. */
+static size_t welch_block(size_t segs, size_t nbins, int nt)
+{
+    size_t b = ((size_t)4 << 20) / (nbins * sizeof(double));
+    if (b < (size_t)nt)
+        b = (size_t)nt;
+    if (b < 1)
+        b = 1;
+    return b < segs ? b : segs;
+}
+
 int spectrum_compute(const double *x, size_t n, double fs, const spectrum_opts *o, spectrum *out,
                      gs_err *e)
 {
@@ -222,33 +672,59 @@ int spectrum_compute(const double *x, size_t n, double fs, const spectrum_opts *
     size_t nfft = o->nfft ? o->nfft : n;
     if (check_opts(n, nfft, o, e) != GS_OK)
         return GS_ERR;
+    size_t ov = (size_t)llround(o->overlap * (double)nfft);
+    size_t step = ov < nfft ? nfft - ov : 1;
+    size_t segs = 1 + (n - nfft) / step;
     segmenter g;
-    if (segmenter_init(&g, nfft, fs, o, e) != GS_OK)
+    if (segmenter_init(&g, nfft, fs, o, segs, e) != GS_OK)
         return GS_ERR;
-    out->freq = malloc(g.nbins * sizeof *out->freq);
-    out->value = calloc(g.nbins, sizeof *out->value);
-    if (!out->freq || !out->value) {
-        segmenter_free(&g);
+    const size_t nb = g.nbins;
+    const size_t block = welch_block(segs, nb, g.nt);
+    out->freq = malloc(nb * sizeof *out->freq);
+    out->value = malloc(nb * sizeof *out->value);
+    double *sum = calloc(nb, sizeof *sum);
+    double *rows = g.nt > 1 ? malloc(block * nb * sizeof *rows) : NULL;
+    if (!out->freq || !out->value || !sum || (g.nt > 1 && !rows)) {
+        free(sum);
+        free(rows);
         spectrum_free(out);
-        return gs_fail(e, "out of memory for a spectrum of %zu bins", g.nbins);
+        return gs_fail(e, "out of memory for a spectrum of %zu bins", nb);
     }
-    size_t segs = 1 + (n - nfft) / g.step;
-    for (size_t s = 0; s < segs; s++)
-        segment_add(&g, x + s * g.step, out->value);
-    for (size_t k = 0; k < g.nbins; k++) {
-        out->value[k] /= (double)segs;
+    if (g.nt == 1) {
+        welch_run(&g, x, 0, segs, g.plan->in[0], g.plan->out[0], sum, 0);
+    } else {
+        /* per block of segments: their |X_k|^2, each into its row, shared
+         * among the threads; then the rows added to the sums in segment
+         * order (the order of one thread), chunks of bins shared */
+        welch_job j = {&g, x, rows, sum, 0, 0};
+        const size_t nchunks = (nb + WELCH_CHUNK - 1) / WELCH_CHUNK;
+        for (j.s0 = 0; j.s0 < segs; j.s0 += block) {
+            j.cnt = segs - j.s0 < block ? segs - j.s0 : block;
+            run_job(g.nt, j.cnt, welch_rows_item, &j);
+            run_job(g.nt, nchunks, welch_add_item, &j);
+        }
+    }
+    free(rows);
+    /* the mean over the segments, to the scale */
+    const bin_scale bs = scale_of(&g, (double)segs);
+    if (bs.root)
+        for (size_t k = 1; k < bs.inner_end; k++)
+            out->value[k] = sqrt(sum[k] * bs.f_in);
+    else
+        for (size_t k = 1; k < bs.inner_end; k++)
+            out->value[k] = sum[k] * bs.f_in;
+    scale_edges(&bs, nb, sum, out->value);
+    free(sum);
+    for (size_t k = 0; k < nb; k++)
         out->freq[k] = (double)k * fs / (double)nfft;
-    }
-    finish_scale(out->value, g.nbins, nfft, o->scale);
     out->nfft = nfft;
-    out->nbins = g.nbins;
+    out->nbins = nb;
     out->segments = segs;
     out->fs = fs;
     out->df = fs / (double)nfft;
-    out->enbw = window_enbw(o->window, nfft);
+    out->enbw = (double)nfft * g.s2 / (g.s1 * g.s1);
     out->opts = *o;
     out->opts.nfft = nfft;
-    segmenter_free(&g);
     return GS_OK;
 }
 
@@ -263,12 +739,13 @@ void tf_map_free(tf_map *m)
     m->nx = m->ny = 0;
 }
 
+/* The map's arrays, uninitialised: every caller writes every value. */
 static int map_alloc(tf_map *m, size_t nx, size_t ny, gs_err *e)
 {
     memset(m, 0, sizeof *m);
     m->x = malloc(nx * sizeof *m->x);
     m->y = malloc(ny * sizeof *m->y);
-    m->v = calloc(nx * ny, sizeof *m->v);
+    m->v = malloc(nx * ny * sizeof *m->v);
     if (!m->x || !m->y || !m->v) {
         tf_map_free(m);
         return gs_fail(e, "out of memory for a map of %zu x %zu", nx, ny);
@@ -278,8 +755,38 @@ static int map_alloc(tf_map *m, size_t nx, size_t ny, gs_err *e)
     return GS_OK;
 }
 
+/* Frames i0 .. i1-1 into their rows of v. */
+HOT_CLONES static void frames_run(const segmenter *g, const bin_scale *bs, const double *x, const size_t *start,
+                                  size_t i0, size_t i1, double *in, fftw_complex *X, double *v)
+{
+    const size_t nb = g->nbins;
+    for (size_t i = i0; i < i1; i++) {
+        segment_fft(g, x + start[i], in, X);
+        frame_values(bs, (const double *)X, nb, v + i * nb);
+    }
+}
+
+/* A job's item: `chunk` frames (about 4096 samples, so that claiming an
+ * item costs little beside it). */
+typedef struct frames_job {
+    const segmenter *g;
+    const bin_scale *bs;
+    const double *x;
+    const size_t *start;
+    double *v;
+    size_t nx, chunk;
+} frames_job;
+
+static void frames_item(void *ctx, size_t c, int w)
+{
+    const frames_job *j = ctx;
+    const size_t i0 = c * j->chunk, i1 = i0 + j->chunk < j->nx ? i0 + j->chunk : j->nx;
+    frames_run(j->g, j->bs, j->x, j->start, i0, i1, j->g->plan->in[w], j->g->plan->out[w], j->v);
+}
+
 /* Frames starting at start[i], one row of m each, with the frequency axis
- * filled; no averaging. */
+ * filled; no averaging.  The frames are independent: shared among the
+ * threads, each with its own FFTW buffers. */
 static int frames_fill(const double *x, double fs, const segmenter *g, const size_t *start, size_t nx,
                        tf_map *m, gs_err *e)
 {
@@ -287,11 +794,14 @@ static int frames_fill(const double *x, double fs, const segmenter *g, const siz
         return GS_ERR;
     for (size_t j = 0; j < g->nbins; j++)
         m->y[j] = (double)j * fs / (double)g->nfft;
-    for (size_t i = 0; i < nx; i++) {
-        double *row = m->v + i * g->nbins;
-        segment_add(g, x + start[i], row);
-        finish_scale(row, g->nbins, g->nfft, g->opts.scale);
-    }
+    const bin_scale bs = scale_of(g, 1);
+    double *v = m->v;
+    const size_t chunk = g->nfft < 4096 ? 4096 / g->nfft : 1;
+    frames_job j = {g, &bs, x, start, v, nx, chunk};
+    if (g->nt == 1)
+        frames_run(g, &bs, x, start, 0, nx, g->plan->in[0], g->plan->out[0], v);
+    else
+        run_job(g->nt, (nx + chunk - 1) / chunk, frames_item, &j);
     m->nfft = g->nfft;
     m->df = fs / (double)g->nfft;
     m->opts = g->opts;
@@ -305,15 +815,15 @@ int stft_compute(const double *x, size_t n, double fs, double t0, const spectrum
     size_t nfft = o->nfft ? o->nfft : 1024;
     if (check_opts(n, nfft, o, e) != GS_OK)
         return GS_ERR;
+    size_t ov = (size_t)llround(o->overlap * (double)nfft);
+    size_t step = ov < nfft ? nfft - ov : 1;
+    size_t nx = 1 + (n - nfft) / step;
     segmenter g;
-    if (segmenter_init(&g, nfft, fs, o, e) != GS_OK)
+    if (segmenter_init(&g, nfft, fs, o, nx, e) != GS_OK)
         return GS_ERR;
-    size_t nx = 1 + (n - nfft) / g.step;
-    size_t *start = calloc(nx, sizeof *start);
-    if (!start) {
-        segmenter_free(&g);
+    size_t *start = malloc(nx * sizeof *start);
+    if (!start)
         return gs_fail(e, "out of memory for %zu frames", nx);
-    }
     for (size_t i = 0; i < nx; i++)
         start[i] = i * g.step;
     int rc = frames_fill(x, fs, &g, start, nx, out, e);
@@ -321,7 +831,6 @@ int stft_compute(const double *x, size_t n, double fs, double t0, const spectrum
         for (size_t i = 0; i < nx; i++)
             out->x[i] = t0 + ((double)start[i] + 0.5 * (double)nfft) / fs;
     free(start);
-    segmenter_free(&g);
     return rc;
 }
 
@@ -376,7 +885,7 @@ int waterfall_compute(const double *x, size_t n, double fs, double t0, const dou
     if (rpm && check_speed_varies(rpm, n, e) != GS_OK)
         return GS_ERR;
     segmenter g;
-    if (segmenter_init(&g, nfft, fs, o, e) != GS_OK)
+    if (segmenter_init(&g, nfft, fs, o, slices, e) != GS_OK)
         return GS_ERR;
     size_t *start = malloc(slices * sizeof *start);
     double *xs = malloc(slices * sizeof *xs);
@@ -409,7 +918,6 @@ int waterfall_compute(const double *x, size_t n, double fs, double t0, const dou
         memcpy(out->x, xs, slices * sizeof *xs);
     free(start);
     free(xs);
-    segmenter_free(&g);
     return rc;
 }
 
@@ -503,10 +1011,14 @@ void order_signal_free(order_signal *o)
 /* Interpolation by a Kaiser-windowed sinc of 2 * TAPS_HALF taps, from a
  * table of PHASES fractional positions (linear between them): flat within
  * ~1e-3 up to 0.3 of the sample rate, where the measurement's own
- * anti-aliasing filter already ends the signal's band. */
+ * anti-aliasing filter already ends the signal's band.  kdiff holds the
+ * differences of consecutive phases, so that the taps between phases p and
+ * p + 1 are kernel[p] + a kdiff[p]. */
 #define TAPS_HALF 10
+#define TAPS (2 * TAPS_HALF)
 #define PHASES 512
-static double kernel[PHASES + 1][2 * TAPS_HALF];
+static double kernel[PHASES + 1][TAPS];
+static double kdiff[PHASES][TAPS];
 static int kernel_ready;
 
 static double bessel_i0(double x)
@@ -534,31 +1046,244 @@ static void kernel_init(void)
         return;
     for (int p = 0; p <= PHASES; p++) {
         double u = (double)p / PHASES, sum = 0;
-        for (int k = 0; k < 2 * TAPS_HALF; k++) {
+        for (int k = 0; k < TAPS; k++) {
             kernel[p][k] = kaiser_sinc(u - (k - TAPS_HALF + 1), TAPS_HALF, 6.0);
             sum += kernel[p][k];
         }
-        for (int k = 0; k < 2 * TAPS_HALF; k++)
+        for (int k = 0; k < TAPS; k++)
             kernel[p][k] /= sum;   /* DC exact */
     }
+    for (int p = 0; p < PHASES; p++)
+        for (int k = 0; k < TAPS; k++)
+            kdiff[p][k] = kernel[p + 1][k] - kernel[p][k];
     kernel_ready = 1;
 }
 
-/* x at the fractional sample position i + u (0 <= u < 1); the ends are
- * held at the first and last samples. */
-static double interp_at(const double *x, size_t n, size_t i, double u)
+/* The phase row and the fraction between it and the next for 0 <= u <= 1. */
+static inline __attribute__((always_inline)) int phase_of(double u, double *a)
 {
     double pu = u * PHASES;
     int p = (int)pu;
     if (p >= PHASES)
         p = PHASES - 1;
-    double a = pu - p, sum = 0;
-    for (int k = 0; k < 2 * TAPS_HALF; k++) {
+    *a = pu - p;
+    return p;
+}
+
+/* x at the fractional sample position i + u (0 <= u <= 1) from the 20
+ * samples x[i - 9 .. i + 10], all inside the signal, with the taps
+ * interpolated linearly between the two phases around u: four interleaved
+ * partial sums, added in a fixed order. */
+static inline __attribute__((always_inline)) double interp_inner(const double *restrict v, double u)
+{
+    double a;
+    const int p = phase_of(u, &a);
+    const double *restrict k0 = kernel[p], *restrict kd = kdiff[p];
+#ifdef HAVE_VD
+    vd acc[4 / VW] = {{0}};
+    for (int k = 0; k < TAPS; k += 4)       /* (a scalar times a vd: each lane) */
+        for (int q = 0; q < 4 / VW; q++)
+            acc[q] += LDV(v + k + q * VW) * (LDV(k0 + k + q * VW) + a * LDV(kd + k + q * VW));
+    double s[4];
+    for (int l = 0; l < 4; l++)
+        s[l] = acc[l / VW][l % VW];
+#else
+    double s[4] = {0, 0, 0, 0};
+    for (int k = 0; k < TAPS; k += 4)
+        for (int l = 0; l < 4; l++)
+            s[l] += v[k + l] * (k0[k + l] + a * kd[k + l]);
+#endif
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+/* The same near the ends, which are held at the first and last samples. */
+static inline __attribute__((always_inline)) double interp_edge(const double *x, size_t n, size_t i, double u)
+{
+    double v[TAPS];
+    for (int k = 0; k < TAPS; k++) {
         long j = (long)i + k - TAPS_HALF + 1;
-        double v = x[j < 0 ? 0 : (j >= (long)n ? (long)n - 1 : j)];
-        sum += v * ((1 - a) * kernel[p][k] + a * kernel[p + 1][k]);
+        v[k] = x[j < 0 ? 0 : (j >= (long)n ? (long)n - 1 : j)];
     }
-    return sum;
+    return interp_inner(v, u);
+}
+
+/* The first i in 0 .. n-2 whose interval's end rev[i + 1] lies beyond t
+ * (n - 2 when none does): where the scan of the angle samples stands at
+ * target t, rev being non-decreasing.  The answer is known to be at least
+ * from: galloping from there (unless 0), then bisecting. */
+static size_t bracket_of(const double *rev, size_t n, size_t from, double t)
+{
+    size_t lo = from, hi = n - 2, step = 1;
+    while (from && lo < hi) {
+        size_t probe = hi - lo > step ? lo + step : hi;
+        if (rev[probe + 1] <= t) {
+            lo = probe + 1;
+            step *= 2;
+        } else {
+            hi = probe;
+            break;
+        }
+    }
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (rev[mid + 1] <= t)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Angle samples j0 .. j1-1 (at most RESAMPLE_BLOCK) in three passes: the
+ * targets; the sample interval each falls in, found by LANES scans of
+ * consecutive runs of the block, interleaved (each scan waits on its own
+ * loads, so that the scans overlap) and each starting where a search puts
+ * it; the fraction of the interval (the root) and the rpm there; then the
+ * interpolation. */
+#define RESAMPLE_BLOCK 512
+#define LANES 4
+HOT_CLONES static void resample_block(const double *x, const double *rpm, const double *rev, size_t n, double fs,
+                           double spr, size_t j0, size_t j1, double *restrict xa, double *restrict ra)
+{
+    size_t idx[RESAMPLE_BLOCK];
+    double tgt[RESAMPLE_BLOCK], r0[RESAMPLE_BLOCK], r1[RESAMPLE_BLOCK], rv[RESAMPLE_BLOCK];
+    double frac[RESAMPLE_BLOCK];
+    const size_t cnt = j1 - j0;
+    const double jd0 = (double)j0;
+    for (int b = 0; b < (int)cnt; b++)
+        tgt[b] = (jd0 + b) / spr;
+    /* lane l covers the block's entries l len .. (l + 1) len - 1 */
+    const size_t len = (cnt + LANES - 1) / LANES;
+    size_t at[LANES];
+    at[0] = bracket_of(rev, n, 0, tgt[0]);
+    for (int l = 1; l < LANES; l++)
+        at[l] = (size_t)l * len < cnt ? bracket_of(rev, n, at[l - 1], tgt[(size_t)l * len]) : 0;
+    for (size_t q = 0; q < len; q++)
+        for (int l = 0; l < LANES; l++) {
+            const size_t b = (size_t)l * len + q;
+            if (b >= cnt)
+                break;
+            size_t i = at[l];
+            const double t = tgt[b];
+            /* one step at most, but for rounding: the angle rate's samples
+             * are at most as far apart as the signal's */
+            i += (i + 2 < n) & (rev[i + 1] <= t);
+            while (i + 2 < n && rev[i + 1] <= t)
+                i++;
+            at[l] = i;
+            idx[b] = i;
+            rv[b] = rev[i];
+            r0[b] = rpm[i];
+            r1[b] = rpm[i + 1];
+        }
+    /* the time between the two samples whose angles bracket the target,
+     * with the speed taken linear between them: the root of the quadratic
+     * the trapezoidal angle becomes, in the form that does not cancel,
+     * u = 2 d / (r0 + sqrt(r0^2 + 2 (r1 - r0) d)), speeds in rpm and
+     * d = 60 fs (target - rev[i]) */
+    const double k60 = 60 * fs;
+    for (size_t b = 0; b < cnt; b++) {
+        const double d = (tgt[b] - rv[b]) * k60;
+        double disc = r0[b] * r0[b] + 2 * (r1[b] - r0[b]) * d;
+        disc = disc > 0 ? disc : 0;
+        double u = 2 * d / (r0[b] + sqrt(disc));
+        u = u > 0 ? u : 0;               /* (rounding; a NaN to 0, so that */
+        u = u < 1 ? u : 1;               /* the phase stays in the table) */
+        frac[b] = u;
+        ra[j0 + b] = r0[b] + u * (r1[b] - r0[b]);
+    }
+    for (size_t b = 0; b < cnt; b++) {
+        const size_t i = idx[b];
+        xa[j0 + b] = i >= TAPS_HALF - 1 && i + TAPS_HALF < n ? interp_inner(x + i - (TAPS_HALF - 1), frac[b])
+                                                             : interp_edge(x, n, i, frac[b]);
+    }
+}
+
+/* The decimation's output at xa[c], from the taps h[0 .. taps-1] centred
+ * there: eight interleaved partial sums, added in a fixed order. */
+static inline __attribute__((always_inline)) double fir_inner(const double *restrict v,
+                                                              const double *restrict h, size_t taps)
+{
+    size_t k = 0;
+#ifdef HAVE_VD
+    vd acc[8 / VW] = {{0}};
+    for (; k + 8 <= taps; k += 8)
+        for (int q = 0; q < 8 / VW; q++)
+            acc[q] += LDV(h + k + q * VW) * LDV(v + k + q * VW);
+    double s[8];
+    for (int l = 0; l < 8; l++)
+        s[l] = acc[l / VW][l % VW];
+#else
+    double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (; k + 8 <= taps; k += 8)
+        for (int l = 0; l < 8; l++)
+            s[l] += h[k + l] * v[k + l];
+#endif
+    double t = 0;
+    for (; k < taps; k++)
+        t += h[k] * v[k];
+    return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + t;
+}
+
+/* Decimation outputs j0 .. j1-1: xd[j] the low-passed xa at c = j D, the
+ * inner ones (all taps inside the signal) without the clamping. */
+HOT_CLONES static void fir_block(const double *restrict xa, const double *restrict ra, size_t m,
+                                 const double *restrict h, size_t half, size_t D, size_t j0, size_t j1,
+                                 double *restrict xd, double *restrict rd)
+{
+    const size_t taps = 2 * half + 1;
+    for (size_t j = j0; j < j1; j++) {
+        const size_t c = j * D;
+        if (c >= half && c + half < m) {
+            xd[j] = fir_inner(xa + (c - half), h, taps);
+        } else {
+            double s[8] = {0, 0, 0, 0, 0, 0, 0, 0}, t = 0;
+            size_t k = 0;
+            for (; k + 8 <= taps; k += 8)
+                for (int l = 0; l < 8; l++) {
+                    long q = (long)(c + k + (size_t)l) - (long)half;
+                    s[l] += h[k + (size_t)l] * xa[q < 0 ? 0 : (q >= (long)m ? (long)m - 1 : q)];
+                }
+            for (; k < taps; k++) {
+                long q = (long)(c + k) - (long)half;
+                t += h[k] * xa[q < 0 ? 0 : (q >= (long)m ? (long)m - 1 : q)];
+            }
+            xd[j] = (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + t;
+        }
+        rd[j] = ra[c];
+    }
+}
+
+typedef struct resample_job {
+    const double *x, *rpm, *rev;
+    size_t n;
+    double fs, spr;
+    size_t m;
+    double *xa, *ra;
+} resample_job;
+
+static void resample_item(void *ctx, size_t b, int w)
+{
+    (void)w;
+    const resample_job *j = ctx;
+    const size_t j0 = b * RESAMPLE_BLOCK, j1 = j0 + RESAMPLE_BLOCK < j->m ? j0 + RESAMPLE_BLOCK : j->m;
+    resample_block(j->x, j->rpm, j->rev, j->n, j->fs, j->spr, j0, j1, j->xa, j->ra);
+}
+
+typedef struct fir_job {
+    const double *xa, *ra;
+    size_t m;
+    const double *h;
+    size_t half, D, block, md;
+    double *xd, *rd;
+} fir_job;
+
+static void fir_item(void *ctx, size_t b, int w)
+{
+    (void)w;
+    const fir_job *j = ctx;
+    const size_t j0 = b * j->block, j1 = j0 + j->block < j->md ? j0 + j->block : j->md;
+    fir_block(j->xa, j->ra, j->m, j->h, j->half, j->D, j0, j1, j->xd, j->rd);
 }
 
 int order_resample(const double *x, const double *rpm, size_t n, double fs, double max_order,
@@ -567,6 +1292,9 @@ int order_resample(const double *x, const double *rpm, size_t n, double fs, doub
     memset(out, 0, sizeof *out);
     if (n < 4)
         return gs_fail(e, "order tracking needs at least 4 samples, got %zu", n);
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(rpm[i]))
+            return gs_fail(e, "order tracking needs a finite speed, and sample %zu of it is %g", i, rpm[i]);
     double lo, hi;
     range_of(rpm, n, &lo, &hi);
     if (!(lo > 0))
@@ -594,24 +1322,11 @@ int order_resample(const double *x, const double *rpm, size_t n, double fs, doub
         return gs_fail(e, "out of memory for %zu angle samples", m);
     }
     kernel_init();
-    size_t i = 0;
-    for (size_t j = 0; j < m; j++) {
-        double target = (double)j / spr;
-        while (i + 2 < n && rev[i + 1] <= target)
-            i++;
-        /* the time between the two samples whose angles bracket the target,
-         * with the speed taken linear between them: solve the quadratic
-         * the trapezoidal angle becomes */
-        double r0 = rpm[i] / 60, r1 = rpm[i + 1] / 60, d = (target - rev[i]) * fs;
-        double slope = r1 - r0, u;
-        if (fabs(slope) < 1e-12 * r0)
-            u = d / r0;
-        else
-            u = (-r0 + sqrt(fmax(r0 * r0 + 2 * slope * d, 0))) / slope;
-        u = u < 0 ? 0 : u > 1 ? 1 : u;   /* (rounding) */
-        xa[j] = interp_at(x, n, i, u);
-        ra[j] = rpm[i] + u * (rpm[i + 1] - rpm[i]);
-    }
+    /* blocks of angle samples, each independent (its scan starts at the
+     * interval a search finds): shared among the threads */
+    const size_t nblocks = (m + RESAMPLE_BLOCK - 1) / RESAMPLE_BLOCK;
+    resample_job rj = {x, rpm, rev, n, fs, spr, m, xa, ra};
+    run_job(threads_for(m * TAPS), nblocks, resample_item, &rj);
     double revs = rev[n - 1];
     free(rev);
     /* low-pass at max_order and decimate to ~2.56 samples per order */
@@ -645,16 +1360,10 @@ int order_resample(const double *x, const double *rpm, size_t n, double fs, doub
             }
             for (size_t k = 0; k < taps; k++)
                 h[k] /= sum;
-            for (size_t j = 0; j < md; j++) {
-                long c = (long)(j * D);
-                double acc = 0;
-                for (size_t k = 0; k < taps; k++) {
-                    long q = c + (long)k - (long)half;
-                    acc += h[k] * xa[q < 0 ? 0 : (q >= (long)m ? (long)m - 1 : q)];
-                }
-                xd[j] = acc;
-                rd[j] = ra[c];
-            }
+            /* outputs independent: blocks of them shared among the threads */
+            const size_t fb = 256, nfb = (md + fb - 1) / fb;
+            fir_job fj = {xa, ra, m, h, half, D, fb, md, xd, rd};
+            run_job(threads_for(md * taps), nfb, fir_item, &fj);
             free(h);
             free(xa);
             free(ra);

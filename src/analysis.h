@@ -148,7 +148,12 @@ void kinematics_at(double rpm1, int z1, int z2, int z3, int z4, kinematics *k);
  * fall within tol of the peak are not told apart at this resolution. */
 void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol);
 
-/* Free the kept FFTW plans. */
+/* The threads the analyses share their work among: OMP_NUM_THREADS when it
+ * is set to a positive number, else one per CPU the process may run on (at
+ * most 64); read once.  The results do not depend on it. */
+int analysis_threads(void);
+
+/* Free the kept FFTW plans and stop the worker threads. */
 void analysis_cleanup(void);
 
 #endif

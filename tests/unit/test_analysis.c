@@ -1016,6 +1016,11 @@ static void bad_input(void)
     check_int(order_resample(x, down, 1000, 100, 0, &os, &e), GS_ERR, "order_resample on a speed that falls to 0 is refused");
     check_str(e.msg, "order tracking needs a positive speed throughout; it falls to 0 rpm", "  ... with");
     check_true(os.x == NULL && os.n == 0, "  ... and leaves no signal behind");
+    static double gap[1000];
+    for (int i = 0; i < 1000; i++)
+        gap[i] = i == 500 ? NAN : 600;
+    check_int(order_resample(x, gap, 1000, 100, 0, &os, &e), GS_ERR, "order_resample on a speed with a NaN is refused");
+    check_str(e.msg, "order tracking needs a finite speed, and sample 500 of it is nan", "  ... with");
 }
 
 void test_analysis(void)
