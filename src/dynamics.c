@@ -72,22 +72,38 @@ void gearbox_evaluate(const gearbox_model *m, double t, const double *y, gearbox
     const double r2 = (double)m->z1 / m->z2, r4 = r2 * m->z3 / m->z4;
     const double beta1 = ang + q[T1], w1 = spd + v[T1];
     const double beta3 = ang * r2 + q[T3], w3 = spd * r2 + v[T3];
-    const double c1 = cos(m->phi1), c2 = cos(m->phi2);
+    const double c1 = m->cos_phi1, c2 = m->cos_phi2;
 
     /* transmission errors: eccentric (paper eq. 10) and static, with the
-     * absolute gear angles so that they stay right in a run-up */
+     * absolute gear angles so that they stay right in a run-up (each sine
+     * only where its amplitude is not zero: the trigonometry is a tenth of
+     * a step's time) */
     const double pe = beta1 - m->phi1 + m->gamma;
-    const double te1 = m->ecc * sin(pe) + m->ste1 * sin(m->z1 * beta1);
-    const double te1_rate = (m->ecc * cos(pe) + m->ste1 * m->z1 * cos(m->z1 * beta1)) * w1;
-    const double te2 = m->ste2 * sin(m->z3 * beta3);
-    const double te2_rate = m->ste2 * m->z3 * cos(m->z3 * beta3) * w3;
+    double spe = 0, cpe = 0, s1 = 0, k1 = 0, s3 = 0, k3 = 0;
+    if (m->ecc != 0) {
+        spe = sin(pe);
+        cpe = cos(pe);
+    }
+    if (m->ste1 != 0) {
+        s1 = sin(m->z1 * beta1);
+        k1 = cos(m->z1 * beta1);
+    }
+    if (m->ste2 != 0) {
+        s3 = sin(m->z3 * beta3);
+        k3 = cos(m->z3 * beta3);
+    }
+    const double te1 = m->ecc * spe + m->ste1 * s1;
+    const double te1_rate = (m->ecc * cpe + m->ste1 * m->z1 * k1) * w1;
+    const double te2 = m->ste2 * s3;
+    const double te2_rate = m->ste2 * m->z3 * k3 * w3;
 
     o->d1 = (q[Y1] - q[Y2]) * c1 + m->R1 * q[T1] - m->R2 * q[T2] + te1;
     o->d2 = (q[Y2] - q[Y3]) * c2 + m->R3 * q[T3] - m->R4 * q[T4] + te2;
     o->dd1 = (v[Y1] - v[Y2]) * c1 + m->R1 * v[T1] - m->R2 * v[T2] + te1_rate;
     o->dd2 = (v[Y2] - v[Y3]) * c2 + m->R3 * v[T3] - m->R4 * v[T4] + te2_rate;
-    o->k1 = m->constant_stiffness ? m->k1_mean : mesh_eval_at(m->k1, beta1, NULL);
-    o->k2 = m->constant_stiffness ? m->k2_mean : mesh_eval_at(m->k2, beta3, NULL);
+    o->pairs1 = o->pairs2 = 0;
+    o->k1 = m->constant_stiffness ? m->k1_mean : mesh_eval_at(m->k1, beta1, &o->pairs1);
+    o->k2 = m->constant_stiffness ? m->k2_mean : mesh_eval_at(m->k2, beta3, &o->pairs2);
     o->F1 = mesh_force(o->k1, m->cm1, o->d1, o->dd1, m->backlash, m->contact_linear, &o->contact1);
     o->F2 = mesh_force(o->k2, m->cm2, o->d2, o->dd2, m->backlash, m->contact_linear, &o->contact2);
     o->beta1 = beta1;
@@ -99,8 +115,9 @@ void gearbox_evaluate(const gearbox_model *m, double t, const double *y, gearbox
     const double FC = m->M1 * m->ecc * w1 * w1, FT = m->M1 * m->ecc * acc;
     const double F1 = o->F1, F2 = o->F2;
     const double *M = m->mass;
-    o->acc[Y1] = (-m->cy[0] * v[Y1] - m->ky[0] * q[Y1] - F1 * c1 + FC * sin(beta1 + m->gamma) +
-                  FT * cos(beta1 + m->gamma)) / M[Y1];
+    /* beta1 + gamma = pe + phi1 */
+    const double sbg = spe * c1 + cpe * m->sin_phi1, cbg = cpe * c1 - spe * m->sin_phi1;
+    o->acc[Y1] = (-m->cy[0] * v[Y1] - m->ky[0] * q[Y1] - F1 * c1 + FC * sbg + FT * cbg) / M[Y1];
     o->acc[Y2] = (-m->cy[1] * v[Y2] - m->ky[1] * q[Y2] + F1 * c1 - F2 * c2) / M[Y2];
     o->acc[Y3] = (-m->cy[2] * v[Y3] - m->ky[2] * q[Y3] + F2 * c2) / M[Y3];
     const double Tp = m->cp * (v[TM] - v[T1]) + m->kp * (q[TM] - q[T1]);

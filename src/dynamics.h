@@ -27,6 +27,7 @@ typedef struct gearbox_model {
     double kp, cp, ks, cs, kg, cg;   /* motor coupling, intermediate shaft, load coupling */
     double R1, R2, R3, R4;   /* base radii */
     double phi1, phi2;       /* operating pressure angles */
+    double cos_phi1, sin_phi1, cos_phi2;   /* of them, computed once (gearbox.c) */
     double k1_mean, k2_mean; /* revolution / cycle means of the tables */
     double cm1, cm2;         /* mesh damping 2 zeta sqrt(k_mean m_e) */
     const mesh_eval *k1, *k2;
@@ -55,6 +56,7 @@ typedef struct gearbox_eval {
     double beta1, beta3;     /* absolute pinion angles */
     double omega1;           /* pinion 1's absolute speed */
     int contact1, contact2;  /* 1 drive side, 0 apart, -1 back side */
+    int pairs1, pairs2;      /* tooth pairs in contact (0 with constant stiffness) */
 } gearbox_eval;
 
 size_t gearbox_state_size(const gearbox_model *m);

@@ -176,6 +176,9 @@ int gearbox_model_from_session(gs_session *s, gearbox_model *m, gs_err *e)
     m->R4 = g.gear[3].rb;
     m->phi1 = g.stage[0].alpha_w;
     m->phi2 = g.stage[1].alpha_w;
+    m->cos_phi1 = cos(m->phi1);
+    m->sin_phi1 = sin(m->phi1);
+    m->cos_phi2 = cos(m->phi2);
     m->k1 = &s->stiffness.eval[0];
     m->k2 = &s->stiffness.eval[1];
     m->k1_mean = m->k1->k_mean;

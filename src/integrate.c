@@ -157,10 +157,8 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
         beta1 = o.beta1;
         beta3 = o.beta3;
         omega1 = o.omega1;
-        if (!m->constant_stiffness) {
-            mesh_eval_at(m->k1, beta1, &pairs1);
-            mesh_eval_at(m->k2, beta3, &pairs2);
-        }
+        pairs1 = o.pairs1;
+        pairs2 = o.pairs2;
         for (int i = 0; i < 3; i++)
             aa_filter_init(&aa[i], m->aa_order, m->aa_wc, y[DOF + Y1 + i]);
         for (int i = 0; i < DOF; i++) {
@@ -279,10 +277,8 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
             beta3 = o.beta3;
             omega1 = o.omega1;
             int p1 = pairs1, p2 = pairs2;
-            if (!m->constant_stiffness) {
-                mesh_eval_at(m->k1, beta1, &pairs1);
-                mesh_eval_at(m->k2, beta3, &pairs2);
-            }
+            pairs1 = o.pairs1;
+            pairs2 = o.pairs2;
             if (pairs1 != p1 || pairs2 != p2) {
                 gsl_odeiv2_driver_reset(d);
                 h = fmin(h, 1e-6);
