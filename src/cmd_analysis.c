@@ -320,19 +320,30 @@ static void map_max(const tf_map *m, size_t *ix, size_t *iy)
 #define COMMON_KEYS "window", "nfft", "overlap", "scale", "db", "ref", "detrend", "from", "to"
 #define COMMON_TEXT(v, k) {v[k], v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]}
 
+/* The opening every analysis shares: its options (keys[0] is "signal",
+ * then COMMON_KEYS, then its own), the signal, and the common options
+ * with this command's defaults. */
+static int analysis_open(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv, const char *const *keys,
+                         const char **val, size_t nfft_default, double overlap_default, signal_view *sv,
+                         common_opts *o)
+{
+    if (cmd_options(ctx, cmd, argc, argv, keys, val) != GS_OK)
+        return GS_ERR;
+    const gs_session *s = ctx->session;
+    if (find_signal(ctx, cmd, val[0] ? val[0] : params_text(&s->params, P_SIGNAL), sv) != GS_OK)
+        return GS_ERR;
+    common_text ct = COMMON_TEXT(val, 1);
+    return parse_common(ctx, cmd, &ct, nfft_default, overlap_default, sv->unit, o);
+}
+
 static int do_spectrum(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"signal", COMMON_KEYS, NULL};
     const char *val[11];
-    if (cmd_options(ctx, "spectrum", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     gs_session *s = ctx->session;
     signal_view sv;
-    if (find_signal(ctx, "spectrum", val[0] ? val[0] : params_text(&s->params, P_SIGNAL), &sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
     common_opts o;
-    if (parse_common(ctx, "spectrum", &ct, 0, params_num(&s->params, P_OVERLAP), sv.unit, &o) != GS_OK)
+    if (analysis_open(ctx, "spectrum", argc, argv, keys, val, 0, params_num(&s->params, P_OVERLAP), &sv, &o) != GS_OK)
         return GS_ERR;
     size_t i0, i1;
     double from, to;
@@ -496,15 +507,10 @@ static int do_stft(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"signal", COMMON_KEYS, NULL};
     const char *val[11];
-    if (cmd_options(ctx, "stft", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     gs_session *s = ctx->session;
     signal_view sv;
-    if (find_signal(ctx, "stft", val[0] ? val[0] : params_text(&s->params, P_SIGNAL), &sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
     common_opts o;
-    if (parse_common(ctx, "stft", &ct, 1024, 0.75, sv.unit, &o) != GS_OK)
+    if (analysis_open(ctx, "stft", argc, argv, keys, val, 1024, 0.75, &sv, &o) != GS_OK)
         return GS_ERR;
     size_t i0, i1;
     double from, to;
@@ -553,15 +559,10 @@ static int do_waterfall(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"signal", COMMON_KEYS, "slices", "axis", NULL};
     const char *val[13];
-    if (cmd_options(ctx, "waterfall", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     gs_session *s = ctx->session;
     signal_view sv;
-    if (find_signal(ctx, "waterfall", val[0] ? val[0] : params_text(&s->params, P_SIGNAL), &sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
     common_opts o;
-    if (parse_common(ctx, "waterfall", &ct, 4096, 0, sv.unit, &o) != GS_OK)
+    if (analysis_open(ctx, "waterfall", argc, argv, keys, val, 4096, 0, &sv, &o) != GS_OK)
         return GS_ERR;
     long slices = 20;
     if (val[10] && parse_count(ctx, "waterfall", "slices", val[10], 2, 1000, &slices) != GS_OK)
@@ -645,15 +646,10 @@ static int do_rpmmap(gs_ctx *ctx, int argc, lex_word *argv)
 {
     static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "mode", "binwidth", NULL};
     const char *val[15];
-    if (cmd_options(ctx, "rpmmap", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     gs_session *s = ctx->session;
     signal_view sv;
-    if (find_signal(ctx, "rpmmap", val[0] ? val[0] : params_text(&s->params, P_SIGNAL), &sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
     common_opts o;
-    if (parse_common(ctx, "rpmmap", &ct, 1024, 0.75, sv.unit, &o) != GS_OK)
+    if (analysis_open(ctx, "rpmmap", argc, argv, keys, val, 1024, 0.75, &sv, &o) != GS_OK)
         return GS_ERR;
     const double *rpm;
     if (find_speed(ctx, "rpmmap", &sv, val[10], &rpm) != GS_OK)
@@ -740,16 +736,14 @@ const command_def cmd_rpmmap = {
 };
 
 /* The angle-domain signal of ordermap and orderspectrum. */
-static int order_common(gs_ctx *ctx, const char *cmd, const char *const *val, signal_view *sv,
+static int order_common(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv, signal_view *sv,
                         common_opts *o, order_signal *os, double res_default, double *res,
                         double *orders, size_t *i0, size_t *i1, double *from, double *to,
                         double overlap_default)
 {
-    gs_session *s = ctx->session;
-    if (find_signal(ctx, cmd, val[0] ? val[0] : params_text(&s->params, P_SIGNAL), sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
-    if (parse_common(ctx, cmd, &ct, 0, overlap_default, sv->unit, o) != GS_OK)
+    static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "orders", NULL};
+    const char *val[14];
+    if (analysis_open(ctx, cmd, argc, argv, keys, val, 0, overlap_default, sv, o) != GS_OK)
         return GS_ERR;
     if (o->nfft_given)
         return cmd_fail(ctx, "%s: the frame length is set by res= (in orders), not nfft=", cmd);
@@ -785,16 +779,12 @@ static int order_common(gs_ctx *ctx, const char *cmd, const char *const *val, si
 
 static int do_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "orders", NULL};
-    const char *val[14];
-    if (cmd_options(ctx, "ordermap", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     signal_view sv;
     common_opts o;
     order_signal os;
     double res, orders, from, to;
     size_t i0, i1;
-    if (order_common(ctx, "ordermap", val, &sv, &o, &os, 0.5, &res, &orders, &i0, &i1, &from, &to,
+    if (order_common(ctx, "ordermap", argc, argv, &sv, &o, &os, 0.5, &res, &orders, &i0, &i1, &from, &to,
                      0.75) != GS_OK)
         return GS_ERR;
     tf_map m;
@@ -849,17 +839,13 @@ const command_def cmd_ordermap = {
 
 static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "orders", NULL};
-    const char *val[14];
-    if (cmd_options(ctx, "orderspectrum", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
     signal_view sv;
     common_opts o;
     order_signal os;
     double res, orders, from, to;
     size_t i0, i1;
     gs_session *s = ctx->session;
-    if (order_common(ctx, "orderspectrum", val, &sv, &o, &os, 0.1, &res, &orders, &i0, &i1, &from, &to,
+    if (order_common(ctx, "orderspectrum", argc, argv, &sv, &o, &os, 0.1, &res, &orders, &i0, &i1, &from, &to,
                      params_num(&s->params, P_OVERLAP)) != GS_OK)
         return GS_ERR;
     spectrum sp;
