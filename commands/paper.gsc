@@ -7,7 +7,9 @@
 # plots/.  Run it with: gearscope commands/paper.gsc  (make demo does)
 set outdir plots
 stiffness ecc=0,50,100um
-plot stiffness ecc=0,50,100um file=plots/paper-stiffness.png
+# (the first picture has the default name, <outdir>/<session>-<kind>.png,
+# which makes plots/; the others are named for their eccentricity)
+plot stiffness ecc=0,50,100um
 export stiffness ecc=0,50,100um file=plots/paper-stiffness.csv
 modes
 plot campbell rpm=0:3000rpm file=plots/paper-campbell.png

@@ -116,21 +116,30 @@ static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const char *fi
     }
     if (!isnan(j->from) && !isnan(j->to) && !(j->from < j->to))
         return cmd_fail(ctx, "plot %s: from= must be below to=", kind);
-    /* the output directory is made when missing (its parent must exist) */
-    const char *dir = params_text(&s->params, P_OUTDIR);
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return cmd_fail(ctx, "plot %s: cannot make the directory '%s': %s", kind, dir, strerror(errno));
     if (file) {
         if (!file[0])
             return cmd_fail(ctx, "plot %s: file= needs a path", kind);
         str_copy(j->path, file, sizeof j->path);
     } else {
+        /* the output directory is made when missing (its parent must exist) */
+        const char *dir = params_text(&s->params, P_OUTDIR);
+        if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+            return cmd_fail(ctx, "plot %s: cannot make the directory '%s': %s", kind, dir, strerror(errno));
         snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
     }
     /* a quoted path, or the refusal that names what is not allowed */
     char q[2400];
     if (gp_quote_path(q, sizeof q, j->path, &j->e) != GS_OK)
         return cmd_fail(ctx, "plot %s: file name refused: %s", kind, j->e.msg);
+    {
+        /* a directory that is not there: say so before gnuplot does */
+        const char *slash = strrchr(j->path, '/');
+        char parent[1024];
+        snprintf(parent, sizeof parent, "%.*s", slash ? (int)(slash - j->path) : 1, slash ? j->path : ".");
+        struct stat st;
+        if (slash && slash != j->path && (stat(parent, &st) != 0 || !S_ISDIR(st.st_mode)))
+            return cmd_fail(ctx, "plot %s: cannot write '%s': there is no directory '%s'", kind, j->path, parent);
+    }
     if (png_signature(j->path) == 0 && !params_int(&s->params, P_OVERWRITE))
         return cmd_fail(ctx, "plot %s: '%s' exists and is not a PNG; choose another file= or set overwrite on",
                         kind, j->path);

@@ -218,6 +218,8 @@ static void summarize(const char *text, size_t len, int dropped, char *out, size
                 c++;
             if (c > a + 5 && c + 1 < b && c[0] == ':' && c[1] == ' ')
                 a = c + 2;
+            while (a < b && (*a == ' ' || *a == '\t'))
+                a++;
         }
         if (lines == SAID_LINES) {
             more = 1;
