@@ -26,5 +26,7 @@ echo "per simulated second: gearscope $(echo "$c / 10" | bc -l | xargs printf '%
 echo "target: the 10 s run in at most 10 s wall: $(printf '%.1f' "$c") s at ecc 0, $(printf '%.1f' "$(cat "$tmp/wall100")") s at 100 um"
 echo "== independent check: the twin's spectra against gearscope's (0.05 s settle skipped)"
 $py bench/compare_peaks.py "$tmp/c.csv" "$tmp/py.csv" dte1 0.05
+echo "(ay1_raw for information: it is aliased, so its sampled peaks depend on where each solver lands"
+echo " on the 50 ns spikes of the mesh-force jumps; dte1 above is the check, as in tests/twin.exp)"
 $py bench/compare_peaks.py "$tmp/c.csv" "$tmp/py.csv" ay1_raw 0.05
 exit 0
