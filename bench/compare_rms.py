@@ -6,18 +6,12 @@ the rms of B's: a waveform comparison, stricter than peaks.  Prints
 import sys
 import numpy as np
 
+from compare_peaks import load   # the same CSV reader (bench/ is on sys.path)
+
 
 def column(path, name, skip):
-    names, rows = None, []
-    for line in open(path):
-        if line.startswith('#'):
-            continue
-        if names is None:
-            names = [c.split(' [')[0] for c in line.strip().split(',')]
-            continue
-        rows.append([float(x) for x in line.split(',')])
-    data = np.array(rows)
-    return data[data[:, names.index('t')] >= skip, names.index(name)]
+    t, x = load(path, name)
+    return x[t >= skip]
 
 
 def main():

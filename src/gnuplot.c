@@ -553,6 +553,29 @@ int gp_write(gp_proc *g, const void *data, size_t n, gs_err *e)
     return write_all(g, data, n, e);
 }
 
+/* A write buffer with "$name << EOD" in it, or NULL with e set (the
+ * process broken, no memory). */
+static wbuf *datablock_open(gp_proc *g, const char *name, gs_err *e)
+{
+    if (g->broken) {
+        gs_fail(e, "%s", g->why);
+        return NULL;
+    }
+    wbuf *w = malloc(sizeof *w);
+    if (!w) {
+        gs_fail(e, "gnuplot: out of memory");
+        return NULL;
+    }
+    w->g = g;
+    w->e = e;
+    w->rc = GS_OK;
+    w->len = 0;
+    char head[96];
+    int k = snprintf(head, sizeof head, "$%s << EOD\n", name);
+    wb_put(w, head, (size_t)k);
+    return w;
+}
+
 int gp_datablock(gp_proc *g, const char *name, const double *data, size_t rows, size_t cols,
                  size_t block_rows, gs_err *e)
 {
@@ -561,18 +584,9 @@ int gp_datablock(gp_proc *g, const char *name, const double *data, size_t rows, 
                        "letters, digits or '_')", name ? name : "");
     if (rows && (!data || cols == 0))
         return gs_fail(e, "gnuplot: datablock $%s has no columns", name);
-    if (g->broken)
-        return gs_fail(e, "%s", g->why);
-    wbuf *w = malloc(sizeof *w);
+    wbuf *w = datablock_open(g, name, e);
     if (!w)
-        return gs_fail(e, "gnuplot: out of memory");
-    w->g = g;
-    w->e = e;
-    w->rc = GS_OK;
-    w->len = 0;
-    char head[96];
-    int k = snprintf(head, sizeof head, "$%s << EOD\n", name);
-    wb_put(w, head, (size_t)k);
+        return GS_ERR;
     for (size_t r = 0; r < rows && w->rc == GS_OK; r++) {
         for (size_t c = 0; c < cols; c++)
             wb_num(w, data[r * cols + c], c + 1 < cols ? ' ' : '\n');
@@ -594,18 +608,9 @@ int gp_datablock_matrix(gp_proc *g, const char *name, const double *x, size_t nx
                        "letters, digits or '_')", name ? name : "");
     if (nx == 0 || ny == 0 || !x || !y || !z)
         return gs_fail(e, "gnuplot: matrix $%s is empty", name);
-    if (g->broken)
-        return gs_fail(e, "%s", g->why);
-    wbuf *w = malloc(sizeof *w);
+    wbuf *w = datablock_open(g, name, e);
     if (!w)
-        return gs_fail(e, "gnuplot: out of memory");
-    w->g = g;
-    w->e = e;
-    w->rc = GS_OK;
-    w->len = 0;
-    char head[96];
-    int k = snprintf(head, sizeof head, "$%s << EOD\n", name);
-    wb_put(w, head, (size_t)k);
+        return GS_ERR;
     wb_num(w, (double)nx, ' ');
     for (size_t i = 0; i < nx; i++)
         wb_num(w, x[i], i + 1 < nx ? ' ' : '\n');
