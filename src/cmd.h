@@ -16,7 +16,7 @@
 
 #include "lexer.h"
 #include "dynamics.h"
-#include "session.h"
+#include "session_ops.h"
 
 typedef enum completion_kind {
     COMPLETE_NONE,
@@ -28,7 +28,8 @@ typedef enum completion_kind {
 
 typedef struct gs_ctx {
     gs_session *session;
-    FILE *out;
+    FILE *out;              /* results */
+    FILE *err_out;          /* errors with their location, warnings, progress */
     int interactive;        /* at the prompt: errors read "error: ..." */
     const char *src;        /* current command file, or NULL */
     int line;               /* its line */
@@ -119,6 +120,9 @@ void value_unit(char *buf, size_t n, const char *unit, spectrum_scale s, int db,
 double display_value(double v, spectrum_scale s, int db, double ref);
 const char *freq_unit(const view_meta *m);
 const char *time_unit(const view_meta *m);
+
+/* run's summary lines, as run prints them (the dashboard's log too). */
+void run_print_summary(FILE *out, const run_result *r);
 
 /* The full description of one parameter (show NAME, help NAME). */
 void show_param_details(gs_ctx *ctx, int id);

@@ -128,7 +128,7 @@ static int do_quit(gs_ctx *ctx, int argc, lex_word *argv)
     (void)argv;
     if (ctx->interactive && !ctx->src && ctx->session->modified && !ctx->quit_warned) {
         ctx->quit_warned = 1;
-        fprintf(stderr, "warning: session '%s' has unsaved changes (save FILE keeps them); "
+        fprintf(ctx->err_out, "warning: session '%s' has unsaved changes (save FILE keeps them); "
                         "quit again to leave\n", ctx->session->name);
         return GS_OK;
     }

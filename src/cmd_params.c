@@ -1,5 +1,6 @@
 /* cmd_params.c - set, show, reset: the parameter registry at the prompt. */
 #include "cmd.h"
+#include "session_ops.h"
 #include "strutil.h"
 
 #include <string.h>
@@ -98,30 +99,14 @@ const command_def cmd_show = {
     NULL,
 };
 
-/* Apply a parameter change to a copy and keep it only if all of it holds. */
-static int commit(gs_ctx *ctx, const gs_params *next)
-{
-    gs_err e;
-    if (params_check(next, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    if (!params_equal(next, &ctx->session->params))
-        ctx->session->modified = 1;
-    ctx->session->params = *next;
-    return GS_OK;
-}
-
 static int do_set(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    gs_params next = ctx->session->params;
     char *words[256];
-    gs_err e;
     if (argc > 256)
         return cmd_fail(ctx, "set takes at most 256 words");
     for (int i = 0; i < argc; i++)
         words[i] = argv[i].text;
-    if (params_apply_words(&next, argc, words, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    return commit(ctx, &next);
+    return session_set_words(ctx->session, argc, words, &ctx->err);
 }
 
 const command_def cmd_set = {
@@ -155,7 +140,7 @@ static int do_reset(gs_ctx *ctx, int argc, lex_word *argv)
         if (hit)
             param_default(id, &next.v[id]);
     }
-    return commit(ctx, &next);
+    return session_set_params(ctx->session, &next, &ctx->err);
 }
 
 const command_def cmd_reset = {

@@ -4,7 +4,7 @@
 #include "csv.h"
 #include "gearbox.h"
 #include "integrate.h"
-#include "shell.h"
+#include "session_ops.h"
 #include "strutil.h"
 
 #include <ctype.h>
@@ -16,11 +16,12 @@
 
 #define PI 3.14159265358979323846
 
-/* Progress on stderr, only on a terminal and only once a run has taken a
- * second; "\r" rewrites one line. */
+/* Progress on the context's error stream, only on a terminal and only
+ * once a run has taken a second; "\r" rewrites one line. */
 typedef struct progress_state {
     double start;
     int shown;
+    FILE *to;
 } progress_state;
 
 static double wall_now(void)
@@ -30,100 +31,60 @@ static double wall_now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void show_progress(void *arg, double t, double duration)
+static void show_progress(void *arg, double t, double duration, const signal_set *so_far)
 {
+    (void)so_far;
     progress_state *p = arg;
     double w = wall_now() - p->start;
     if (w < 1 || t <= 0)
         return;
     double eta = w * (duration - t) / t;
-    fprintf(stderr, "\rrun: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s   ", 100 * t / duration, t,
+    fprintf(p->to, "\rrun: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s   ", 100 * t / duration, t,
             duration, eta);
+    fflush(p->to);
     p->shown = 1;
 }
 
-/* Apply run's options to a copy of the parameters. */
-static int run_options(gs_ctx *ctx, int argc, lex_word *argv, gs_params *p)
+void run_print_summary(FILE *out, const run_result *res)
 {
-    static const char *const keys[] = {"duration", "fs", "speed", "runup", "settle", "solver", NULL};
-    static const param_id ids[] = {P_DURATION, P_FS, P_SPEED, P_RUNUP, P_SETTLE, P_SOLVER};
-    const char *val[6];
-    if (cmd_options(ctx, "run", argc, argv, keys, val) != GS_OK)
-        return GS_ERR;
-    gs_err e;
-    for (int i = 0; i < 6; i++) {
-        if (!val[i])
-            continue;
-        param_value v;
-        if (param_parse(ids[i], val[i], &v, &e) != GS_OK)
-            return cmd_fail(ctx, "run: %s", e.msg);
-        p->v[ids[i]] = v;
-    }
-    /* a run-up is a speed profile: it needs the motor to follow it */
-    if (val[3] && !p->v[P_RUNUP].off)
-        p->v[P_DRIVE].num = 1;
-    if (!p->v[P_RUNUP].off && params_int(p, P_DRIVE) == 0)
-        return cmd_fail(ctx, "run: runup is set but drive is torque, which keeps the speed constant "
-                        "(set drive speed, or give runup= to run)");
-    if (params_check(p, &e) != GS_OK)
-        return cmd_fail(ctx, "run: %s", e.msg);
-    return GS_OK;
+    const run_report *r = &res->report;
+    if (r->why[0])
+        fprintf(out, "solver: %s chosen by auto, %s\n", r->solver, r->why);
+    if (r->partial)
+        fprintf(out, "run: stopped by Ctrl-C at t = %.6g s; the %zu samples so far are kept, "
+                "marked partial\n", r->t_reached, res->samples);
+    double sim = r->t_reached;
+    fprintf(out, "run: %.6g s simulated, %zu samples at %g Hz, %.3g s wall, %.3g x real time, "
+            "solver %s, %ld steps\n", sim, res->samples, res->fs, r->wall, r->wall > 0 ? sim / r->wall : 0,
+            r->solver, r->steps);
+    fprintf(out, "contact: stage 1 out of contact %.2f %% of the samples, stage 2 %.2f %%\n",
+            100 * res->contact_loss[0], 100 * res->contact_loss[1]);
 }
 
 static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    gs_session *s = ctx->session;
-    gs_params p = s->params;
-    if (run_options(ctx, argc, argv, &p) != GS_OK)
+    static const char *const keys[] = {"duration", "fs", "speed", "runup", "settle", "solver", NULL};
+    const char *val[6];
+    if (cmd_options(ctx, "run", argc, argv, keys, val) != GS_OK)
         return GS_ERR;
-    /* the model is built from a session whose parameters are the run's */
-    gs_params saved = s->params;
-    s->params = p;
-    gearbox_model m;
-    gs_err e;
-    int rc = gearbox_model_from_session(s, &m, &e);
-    s->params = saved;
-    if (rc != GS_OK)
-        return cmd_fail_err(ctx, &e);
-
-    progress_state ps = {wall_now(), 0};
-    run_config c = {
-        .solver = (solver_kind)params_int(&p, P_SOLVER),
-        .rtol = params_num(&p, P_RTOL),
-        .atol = params_num(&p, P_ATOL),
-        .duration = params_num(&p, P_DURATION),
-        .fs = params_num(&p, P_FS),
-        .settle = params_num(&p, P_SETTLE),
-        .maxmem = params_num(&p, P_MAXMEM),
+    run_request rq = {val[0], val[1], val[2], val[3], val[4], val[5]};
+    gs_params p;
+    if (session_run_params(ctx->session, &rq, &p, &ctx->err) != GS_OK)
+        return GS_ERR;
+    progress_state ps = {wall_now(), 0, ctx->err_out};
+    gs_hooks h = {
         .interrupt = &gs_interrupted,
-        .progress = ctx->interactive && isatty(STDERR_FILENO) ? show_progress : NULL,
-        .progress_arg = &ps,
+        .progress = ctx->interactive && isatty(fileno(ctx->err_out)) ? show_progress : NULL,
+        .arg = &ps,
     };
-    signal_set sig;
-    run_report r;
+    run_result r;
     gs_interrupted = 0;
-    rc = gearbox_run(&m, &c, &sig, &r, &e);
+    int rc = session_run(ctx->session, &p, &h, &r, &ctx->err);
     if (ps.shown)
-        fprintf(stderr, "\r%60s\r", "");
+        fprintf(ctx->err_out, "\r%60s\r", "");
     if (rc != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    signal_set_free(&s->signals);
-    s->signals = sig;
-    s->run_params = p;
-    s->run_base = s->params;
-    s->run_serial++;
-
-    if (r.why[0])
-        fprintf(ctx->out, "solver: %s chosen by auto, %s\n", r.solver, r.why);
-    if (r.partial)
-        fprintf(ctx->out, "run: stopped by Ctrl-C at t = %.6g s; the %zu samples so far are kept, "
-                "marked partial\n", r.t_reached, sig.n);
-    double sim = r.t_reached;
-    fprintf(ctx->out, "run: %.6g s simulated, %zu samples at %g Hz, %.3g s wall, %.3g x real time, "
-            "solver %s, %ld steps\n", sim, sig.n, c.fs, r.wall, r.wall > 0 ? sim / r.wall : 0,
-            r.solver, r.steps);
-    fprintf(ctx->out, "contact: stage 1 out of contact %.2f %% of the samples, stage 2 %.2f %%\n",
-            100 * sig.contact_loss[0], 100 * sig.contact_loss[1]);
+        return GS_ERR;
+    run_print_summary(ctx->out, &r);
     return GS_OK;
 }
 

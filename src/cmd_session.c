@@ -1,6 +1,7 @@
 /* cmd_session.c - load, save, source: sessions and command files. */
 #include "cmd.h"
 #include "exec.h"
+#include "session_ops.h"
 #include "strutil.h"
 
 #include <string.h>
@@ -9,16 +10,9 @@ static int do_load(gs_ctx *ctx, int argc, lex_word *argv)
 {
     if (argc != 1)
         return cmd_fail(ctx, "load takes one FILE (a session saved by save)");
-    gs_params p;
-    gs_err e;
-    if (session_load(argv[0].text, &p, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    gs_session *s = ctx->session;
-    s->params = p;
-    str_copy(s->path, argv[0].text, sizeof s->path);
-    session_name_from_path(argv[0].text, s->name, sizeof s->name);
-    s->modified = 0;
-    fprintf(ctx->out, "loaded session '%s' from %s\n", s->name, s->path);
+    if (session_load_file(ctx->session, argv[0].text, &ctx->err) != GS_OK)
+        return GS_ERR;
+    fprintf(ctx->out, "loaded session '%s' from %s\n", ctx->session->name, ctx->session->path);
     return GS_OK;
 }
 
@@ -38,24 +32,13 @@ const command_def cmd_load = {
 
 static int do_save(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    gs_session *s = ctx->session;
     if (argc > 1)
         return cmd_fail(ctx, "save takes at most one FILE");
-    const char *path = argc ? argv[0].text : s->path;
-    if (!path[0])
-        return cmd_fail(ctx, "save needs a FILE: this session has not been saved yet "
-                        "(for example: save mysession.gss)");
-    char target[sizeof s->path];
-    str_copy(target, path, sizeof target);
-    gs_err e;
-    int existed = file_has_magic(target, SESSION_MAGIC, strlen(SESSION_MAGIC)) >= 0;
-    if (session_save(&s->params, target, params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    str_copy(s->path, target, sizeof s->path);
-    session_name_from_path(target, s->name, sizeof s->name);
-    s->modified = 0;
-    fprintf(ctx->out, "saved session '%s' to %s%s\n", s->name, s->path,
-            existed ? " (replacing the previous version)" : "");
+    int replaced = 0;
+    if (session_save_file(ctx->session, argc ? argv[0].text : NULL, &replaced, &ctx->err) != GS_OK)
+        return GS_ERR;
+    fprintf(ctx->out, "saved session '%s' to %s%s\n", ctx->session->name, ctx->session->path,
+            replaced ? " (replacing the previous version)" : "");
     return GS_OK;
 }
 

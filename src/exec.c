@@ -1,7 +1,6 @@
 /* exec.c - see exec.h */
 #define _POSIX_C_SOURCE 200809L
 #include "exec.h"
-#include "shell.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -15,13 +14,13 @@ void exec_report(gs_ctx *ctx)
         return;
     fflush(ctx->out);
     if (ctx->interactive && !ctx->src)
-        fprintf(stderr, "error: %s\n", ctx->err.msg);
+        fprintf(ctx->err_out, "error: %s\n", ctx->err.msg);
     else if (ctx->interactive)
-        fprintf(stderr, "error: %s:%d: %s\n", ctx->src, ctx->line, ctx->err.msg);
+        fprintf(ctx->err_out, "error: %s:%d: %s\n", ctx->src, ctx->line, ctx->err.msg);
     else if (ctx->src)
-        fprintf(stderr, "gearscope: %s:%d: %s\n", ctx->src, ctx->line, ctx->err.msg);
+        fprintf(ctx->err_out, "gearscope: %s:%d: %s\n", ctx->src, ctx->line, ctx->err.msg);
     else
-        fprintf(stderr, "gearscope: %s\n", ctx->err.msg);
+        fprintf(ctx->err_out, "gearscope: %s\n", ctx->err.msg);
     ctx->err.msg[0] = '\0';
 }
 

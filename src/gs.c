@@ -1,5 +1,8 @@
-/* gs.c - the shared error carrier. */
+/* gs.c - the shared error carrier and the interruption flag. */
+#define _POSIX_C_SOURCE 200809L
 #include "gs.h"
+
+#include <string.h>
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -13,4 +16,21 @@ int gs_fail(gs_err *e, const char *fmt, ...)
         va_end(ap);
     }
     return GS_ERR;
+}
+
+volatile sig_atomic_t gs_interrupted;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    gs_interrupted = 1;
+}
+
+void gs_catch_sigint(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
 }

@@ -5,10 +5,19 @@
 #ifndef GS_H
 #define GS_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #ifndef GS_VERSION
 #define GS_VERSION "0.1.0"
+/* The one interruption flag: set by SIGINT (gs_catch_sigint) or by a view
+ * (the dashboard's Esc); long operations are handed a pointer to it in
+ * their hooks and stop at their next step, keeping what they have. */
+extern volatile sig_atomic_t gs_interrupted;
+
+/* SIGINT sets gs_interrupted; no SA_RESTART, so blocking reads see EINTR. */
+void gs_catch_sigint(void);
+
 #endif
 
 enum { GS_OK = 0, GS_ERR = -1 };
@@ -21,5 +30,13 @@ typedef struct gs_err {
  * reads `return gs_fail(e, "...", ...);`. */
 int gs_fail(gs_err *e, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
+
+/* The one interruption flag: set by SIGINT (gs_catch_sigint) or by a view
+ * (the dashboard's Esc); long operations are handed a pointer to it in
+ * their hooks and stop at their next step, keeping what they have. */
+extern volatile sig_atomic_t gs_interrupted;
+
+/* SIGINT sets gs_interrupted; no SA_RESTART, so blocking reads see EINTR. */
+void gs_catch_sigint(void);
 
 #endif

@@ -301,9 +301,9 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
         }
         if ((r->steps & 255) == 0 && c->progress) {
             double w = now();
-            if (w - last_report > 0.2) {
+            if (w - last_report > (c->progress_every > 0 ? c->progress_every : 0.2)) {
                 last_report = w;
-                c->progress(c->progress_arg, t, c->duration);
+                c->progress(c->progress_arg, t, c->duration, out);
             }
         }
     }

@@ -24,8 +24,13 @@ typedef struct run_config {
     double duration, fs, settle;
     double maxmem;                        /* bytes the signals may take */
     volatile sig_atomic_t *interrupt;     /* may be NULL */
-    void (*progress)(void *arg, double t, double duration);
+    /* Called about every progress_every s of wall time (0: 0.2 s) with the
+     * simulated time and the signals so far: so_far->n samples are written
+     * and stay where they are (the set is allocated whole before the run),
+     * so another thread may read them while the run goes on. */
+    void (*progress)(void *arg, double t, double duration, const signal_set *so_far);
     void *progress_arg;
+    double progress_every;
 } run_config;
 
 typedef struct run_report {

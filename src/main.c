@@ -106,7 +106,8 @@ int main(int argc, char **argv)
     memset(&ctx, 0, sizeof ctx);
     ctx.session = &session;
     ctx.out = stdout;
-    shell_install_sigint();
+    ctx.err_out = stderr;
+    gs_catch_sigint();
 
     int rc = 0;
     if (script || then_interactive) {

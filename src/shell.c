@@ -18,23 +18,6 @@
 #define PROMPT "gearscope> "
 #define HISTORY_LINES 1000
 
-volatile sig_atomic_t gs_interrupted;
-
-static void on_sigint(int sig)
-{
-    (void)sig;
-    gs_interrupted = 1;
-}
-
-void shell_install_sigint(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-}
-
 /* ---- completion ------------------------------------------------------ */
 
 #define MAX_CANDIDATES 512

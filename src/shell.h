@@ -12,12 +12,6 @@
 
 #include "cmd.h"
 
-/* Set by SIGINT; long computations poll it and stop at their next step. */
-extern volatile sig_atomic_t gs_interrupted;
-
-/* Install the SIGINT handler (no SA_RESTART, so blocking reads see EINTR). */
-void shell_install_sigint(void);
-
 /* Run the prompt until quit or end of input.  Returns 0. */
 int shell_run(gs_ctx *ctx, int quiet);
 

@@ -1,0 +1,129 @@
+/* session_ops.c - the session layer (see session_ops.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "session_ops.h"
+#include "strutil.h"
+
+#include <string.h>
+
+/* ---- parameters and session files ------------------------------------- */
+
+int session_set_params(gs_session *s, const gs_params *next, gs_err *e)
+{
+    if (params_check(next, e) != GS_OK)
+        return GS_ERR;
+    if (!params_equal(next, &s->params))
+        s->modified = 1;
+    s->params = *next;
+    return GS_OK;
+}
+
+int session_set_words(gs_session *s, int argc, char *const *words, gs_err *e)
+{
+    gs_params next = s->params;
+    if (params_apply_words(&next, argc, words, e) != GS_OK)
+        return GS_ERR;
+    return session_set_params(s, &next, e);
+}
+
+int session_load_file(gs_session *s, const char *path, gs_err *e)
+{
+    gs_params p;
+    if (session_load(path, &p, e) != GS_OK)
+        return GS_ERR;
+    s->params = p;
+    str_copy(s->path, path, sizeof s->path);
+    session_name_from_path(path, s->name, sizeof s->name);
+    s->modified = 0;
+    return GS_OK;
+}
+
+int session_save_file(gs_session *s, const char *path, int *replaced, gs_err *e)
+{
+    if (!path || !path[0])
+        path = s->path;
+    if (!path[0])
+        return gs_fail(e, "save needs a FILE: this session has not been saved yet "
+                       "(for example: save mysession.gss)");
+    char target[sizeof s->path];
+    str_copy(target, path, sizeof target);
+    int existed = file_has_magic(target, SESSION_MAGIC, strlen(SESSION_MAGIC)) >= 0;
+    if (session_save(&s->params, target, params_int(&s->params, P_OVERWRITE), e) != GS_OK)
+        return GS_ERR;
+    str_copy(s->path, target, sizeof s->path);
+    session_name_from_path(target, s->name, sizeof s->name);
+    s->modified = 0;
+    if (replaced)
+        *replaced = existed;
+    return GS_OK;
+}
+
+/* ---- the dynamic model ------------------------------------------------- */
+
+int session_run_params(const gs_session *s, const run_request *rq, gs_params *out, gs_err *e)
+{
+    const char *val[] = {rq->duration, rq->fs, rq->speed, rq->runup, rq->settle, rq->solver};
+    static const param_id ids[] = {P_DURATION, P_FS, P_SPEED, P_RUNUP, P_SETTLE, P_SOLVER};
+    gs_params p = s->params;
+    gs_err pe;
+    for (int i = 0; i < 6; i++) {
+        if (!val[i])
+            continue;
+        param_value v;
+        if (param_parse(ids[i], val[i], &v, &pe) != GS_OK)
+            return gs_fail(e, "run: %s", pe.msg);
+        p.v[ids[i]] = v;
+    }
+    /* a run-up is a speed profile: it needs the motor to follow it */
+    if (rq->runup && !p.v[P_RUNUP].off)
+        p.v[P_DRIVE].num = 1;
+    if (!p.v[P_RUNUP].off && params_int(&p, P_DRIVE) == 0)
+        return gs_fail(e, "run: runup is set but drive is torque, which keeps the speed constant "
+                       "(set drive speed, or give runup= to run)");
+    if (params_check(&p, &pe) != GS_OK)
+        return gs_fail(e, "run: %s", pe.msg);
+    *out = p;
+    return GS_OK;
+}
+
+int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e)
+{
+    static const gs_hooks none;
+    if (!h)
+        h = &none;
+    memset(r, 0, sizeof *r);
+    /* the model is built from a session whose parameters are the run's */
+    gs_params saved = s->params;
+    s->params = *p;
+    gearbox_model m;
+    int rc = gearbox_model_from_session(s, &m, e);
+    s->params = saved;
+    if (rc != GS_OK)
+        return GS_ERR;
+
+    run_config c = {
+        .solver = (solver_kind)params_int(p, P_SOLVER),
+        .rtol = params_num(p, P_RTOL),
+        .atol = params_num(p, P_ATOL),
+        .duration = params_num(p, P_DURATION),
+        .fs = params_num(p, P_FS),
+        .settle = params_num(p, P_SETTLE),
+        .maxmem = params_num(p, P_MAXMEM),
+        .interrupt = h->interrupt,
+        .progress = h->progress,
+        .progress_arg = h->arg,
+        .progress_every = h->progress_every,
+    };
+    signal_set sig;
+    if (gearbox_run(&m, &c, &sig, &r->report, e) != GS_OK)
+        return GS_ERR;
+    signal_set_free(&s->signals);
+    s->signals = sig;
+    s->run_params = *p;
+    s->run_base = s->params;
+    s->run_serial++;
+    r->samples = sig.n;
+    r->fs = c.fs;
+    r->contact_loss[0] = sig.contact_loss[0];
+    r->contact_loss[1] = sig.contact_loss[1];
+    return GS_OK;
+}
