@@ -28,6 +28,12 @@
 typedef enum window_kind { WIN_HANN, WIN_HAMMING, WIN_BLACKMAN, WIN_FLATTOP, WIN_RECT } window_kind;
 typedef enum spectrum_scale { SCALE_PEAK, SCALE_RMS, SCALE_POWER, SCALE_PSD } spectrum_scale;
 
+/* Powers read in 10 log10, amplitudes in 20 log10. */
+static inline int scale_is_power(spectrum_scale s)
+{
+    return s == SCALE_POWER || s == SCALE_PSD;
+}
+
 typedef struct spectrum_opts {
     window_kind window;
     size_t nfft;            /* segment length; 0: the whole span in one segment */

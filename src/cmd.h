@@ -16,6 +16,7 @@
 
 #include "lexer.h"
 #include "dynamics.h"
+#include "opts.h"
 #include "session_ops.h"
 
 typedef enum completion_kind {
@@ -53,6 +54,7 @@ typedef struct command_def {
     int no_args;            /* refuse any argument: "NAME takes no arguments" */
     const char *const *choices;  /* the first word's choices (plot's kinds, export's
                                     families): completion reads them, NULL-terminated */
+    const opt_def *opts;    /* its key=value options: parsing, help, completion, man page */
 } command_def;
 
 extern const command_def *const command_table[];   /* NULL-terminated */

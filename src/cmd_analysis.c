@@ -1,228 +1,25 @@
 /* cmd_analysis.c - spectrum, peaks, stft, waterfall, rpmmap, ordermap,
- * orderspectrum at the prompt, and their exports.  The numbers come from
- * analysis.c; this file picks the signal and span, reads the options
- * (defaults from the analysis parameters), keeps the result in the
- * session's views and says in one line what was computed and how it is
+ * orderspectrum at the prompt, and their exports.  The views are computed
+ * and kept by the session layer (view_ops.c); this file reads the options
+ * into its requests and says in one line what was computed and how it is
  * scaled. */
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
 #include "csv.h"
 #include "strutil.h"
+#include "view_ops.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* ---- the views' lifetime ------------------------------------------------- */
-
-void views_free(analysis_views *v)
-{
-    spectrum_free(&v->spec);
-    free(v->peaks);
-    tf_map_free(&v->stft);
-    tf_map_free(&v->wf);
-    tf_map_free(&v->rpmmap);
-    tf_map_free(&v->ordermap);
-    spectrum_free(&v->orderspec);
-    memset(v, 0, sizeof *v);
-}
-
-void imported_free(imported_set *s)
-{
-    for (size_t i = 0; i < s->ncols; i++)
-        free(s->col[i]);
-    memset(s, 0, sizeof *s);
-}
-
-/* ---- signals and spans ---------------------------------------------------- */
-
-typedef struct signal_view {
-    const double *x, *rpm;      /* rpm: the run's rpm1, or NULL */
-    size_t n;
-    double fs;                  /* 1 when per_sample */
-    int per_sample;
-    double t0;
-    double rpm_const;           /* an imported signal's given speed, or 0 */
-    int from_run;
-    char name[32], unit[24];
-} signal_view;
-
-static int find_signal(gs_ctx *ctx, const char *cmd, const char *name, signal_view *out)
-{
-    const gs_session *s = ctx->session;
-    memset(out, 0, sizeof *out);
-    str_copy(out->name, name, sizeof out->name);
-    const imported_set *im = &s->imported;
-    for (size_t i = 0; i < im->ncols; i++)
-        if (!strcmp(im->names[i], name)) {
-            out->x = im->col[i];
-            out->n = im->n;
-            out->per_sample = im->fs <= 0;
-            out->fs = im->fs > 0 ? im->fs : 1;
-            out->rpm_const = im->rpm;
-            str_copy(out->unit, im->units[i], sizeof out->unit);
-            return GS_OK;
-        }
-    int id = signal_find(name);
-    if (id >= 0 && s->signals.n > 0) {
-        out->x = s->signals.v[id];
-        out->n = s->signals.n;
-        out->fs = s->signals.fs;
-        out->t0 = s->signals.v[S_T][0];
-        out->rpm = s->signals.v[S_RPM1];
-        out->from_run = 1;
-        str_copy(out->unit, signal_unit(id), sizeof out->unit);
-        return GS_OK;
-    }
-    if (s->signals.n == 0 && im->ncols == 0)
-        return cmd_fail(ctx, "%s: no signals yet: run the model (run) or import a file (import)", cmd);
-    if (id >= 0)
-        return cmd_fail(ctx, "%s: signal '%s' comes from a run, and there is none yet (run)", cmd, name);
-    return cmd_fail(ctx, "%s: unknown signal '%s' (signals lists them)", cmd, name);
-}
-
-/* The samples [*i0, *i1) of from..to (default: all). */
-static int pick_span(gs_ctx *ctx, const char *cmd, const signal_view *sv, const char *from_text,
-                     const char *to_text, size_t *i0, size_t *i1, double *from, double *to)
-{
-    double t_end = sv->t0 + (double)(sv->n - 1) / sv->fs;
-    *from = sv->t0;
-    *to = t_end;
-    if ((from_text || to_text) && sv->per_sample)
-        return cmd_fail(ctx, "%s: from= and to= need a sampling rate, and '%s' has none "
-                        "(import it with fs=)", cmd, sv->name);
-    gs_err e;
-    if ((from_text && quantity_parse(from_text, Q_TIME, "s", "from", from, &e) != GS_OK) ||
-        (to_text && quantity_parse(to_text, Q_TIME, "s", "to", to, &e) != GS_OK))
-        return cmd_fail(ctx, "%s: %s", cmd, e.msg);
-    if (*from < sv->t0 - 1e-12 || *to > t_end + 0.5 / sv->fs || *from >= *to)
-        return cmd_fail(ctx, "%s: from= and to= must lie in the signal, %.9g .. %.9g s, with from "
-                        "before to", cmd, sv->t0, t_end);
-    double a = ceil((*from - sv->t0) * sv->fs - 1e-9), b = floor((*to - sv->t0) * sv->fs + 1e-9) + 1;
-    *i0 = a < 0 ? 0 : (size_t)a;
-    *i1 = b > (double)sv->n ? sv->n : (size_t)b;
-    if (*i1 < *i0 + 2)
-        return cmd_fail(ctx, "%s: %.9g .. %.9g s holds fewer than 2 samples", cmd, *from, *to);
-    *from = sv->t0 + (double)*i0 / sv->fs;
-    *to = sv->t0 + (double)(*i1 - 1) / sv->fs;
-    return GS_OK;
-}
-
-/* ---- options --------------------------------------------------------------- */
-
-/* What every analysis reads besides its own options. */
-typedef struct common_opts {
-    spectrum_opts so;
-    int nfft_given, overlap_given;
-    int db;
-    double ref;
-} common_opts;
-
-static int parse_count(gs_ctx *ctx, const char *cmd, const char *key, const char *text, long lo,
-                       long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(text, &end, 10);
-    if (!*text || *end || errno || v < lo || v > hi)
-        return cmd_fail(ctx, "%s: %s must be a whole number from %ld to %ld, got '%s'", cmd, key, lo,
-                        hi, text);
-    *out = v;
-    return GS_OK;
-}
-
-static int parse_param_as(gs_ctx *ctx, const char *cmd, param_id id, const char *text, double *out)
-{
-    param_value v;
-    gs_err e;
-    if (param_parse(id, text, &v, &e) != GS_OK)
-        return cmd_fail(ctx, "%s: %s", cmd, e.msg);
-    *out = v.num;
-    return GS_OK;
-}
-
-static int parse_positive(gs_ctx *ctx, const char *cmd, const char *key, const char *text,
-                          const char *unit, double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (!*text || *end || errno || !(v > 0) || !isfinite(v))
-        return cmd_fail(ctx, "%s: %s must be a positive number%s%s, got '%s'", cmd, key,
-                        unit[0] ? " in " : "", unit, text);
-    *out = v;
-    return GS_OK;
-}
-
-/* window nfft overlap scale db ref detrend, each NULL when not given */
-typedef struct common_text {
-    const char *window, *nfft, *overlap, *scale, *db, *ref, *detrend;
-} common_text;
-
-static int parse_common(gs_ctx *ctx, const char *cmd, const common_text *t, size_t nfft_default,
-                        double overlap_default, const char *unit, common_opts *o)
-{
-    const gs_params *p = &ctx->session->params;
-    memset(o, 0, sizeof *o);
-    o->so.window = (window_kind)params_int(p, P_WINDOW);
-    o->so.scale = (spectrum_scale)params_int(p, P_SCALE);
-    o->so.detrend = params_int(p, P_DETREND) == 0;
-    o->so.nfft = params_int(p, P_NFFT) ? (size_t)params_int(p, P_NFFT) : nfft_default;
-    o->so.overlap = overlap_default;
-    o->db = params_int(p, P_DB);
-    o->ref = 1;
-    double v;
-    if (t->window) {
-        if (parse_param_as(ctx, cmd, P_WINDOW, t->window, &v) != GS_OK)
-            return GS_ERR;
-        o->so.window = (window_kind)v;
-    }
-    if (t->scale) {
-        if (parse_param_as(ctx, cmd, P_SCALE, t->scale, &v) != GS_OK)
-            return GS_ERR;
-        o->so.scale = (spectrum_scale)v;
-    }
-    if (t->detrend) {
-        if (parse_param_as(ctx, cmd, P_DETREND, t->detrend, &v) != GS_OK)
-            return GS_ERR;
-        o->so.detrend = v == 0;
-    }
-    if (t->db) {
-        if (parse_param_as(ctx, cmd, P_DB, t->db, &v) != GS_OK)
-            return GS_ERR;
-        o->db = (int)v;
-    }
-    if (t->overlap) {
-        if (parse_param_as(ctx, cmd, P_OVERLAP, t->overlap, &v) != GS_OK)
-            return GS_ERR;
-        o->so.overlap = v;
-        o->overlap_given = 1;
-    }
-    if (t->nfft) {
-        long n;
-        if (parse_count(ctx, cmd, "nfft", t->nfft, nfft_default ? 2 : 0, 16777216, &n) != GS_OK)
-            return GS_ERR;
-        o->so.nfft = (size_t)n;
-        o->nfft_given = 1;
-    }
-    if (t->ref && parse_positive(ctx, cmd, "ref", t->ref, unit, &o->ref) != GS_OK)
-        return GS_ERR;
-    return GS_OK;
-}
 
 /* ---- how values read ----------------------------------------------------------- */
 
 static const char *const scale_names[] = {"peak", "rms", "power", "psd"};
 
-static int is_power(spectrum_scale s)
-{
-    return s == SCALE_POWER || s == SCALE_PSD;
-}
-
 /* The unit of a value: "m/s^2", "(m/s^2)^2/Hz", or "dB re 1 m/s^2". */
 void value_unit(char *buf, size_t n, const char *unit, spectrum_scale s, int db, double ref,
-                       const char *xunit)
+                const char *xunit)
 {
     const char *u = unit[0] ? unit : "1";
     int compound = strchr(u, '/') || strchr(u, '^') || strchr(u, ' ');
@@ -245,7 +42,7 @@ double display_value(double v, spectrum_scale s, int db, double ref)
 {
     if (!db)
         return v;
-    return is_power(s) ? 10 * log10(v / ref) : 20 * log10(v / ref);
+    return scale_is_power(s) ? 10 * log10(v / ref) : 20 * log10(v / ref);
 }
 
 static const char *scale_phrase(spectrum_scale s)
@@ -257,38 +54,6 @@ static const char *scale_phrase(spectrum_scale s)
     case SCALE_PSD: return "psd scaling: the sum over bins times the bin width is the mean square";
     }
     return "";
-}
-
-static void meta_fill(gs_ctx *ctx, view_meta *m, const signal_view *sv, double from, double to,
-                      const common_opts *o, const char *cmd, int argc, lex_word *argv)
-{
-    memset(m, 0, sizeof *m);
-    m->valid = 1;
-    str_copy(m->signal, sv->name, sizeof m->signal);
-    str_copy(m->unit, sv->unit, sizeof m->unit);
-    m->per_sample = sv->per_sample;
-    m->from_run = sv->from_run;
-    m->from = from;
-    m->to = to;
-    m->db = o->db;
-    m->ref = o->ref;
-    m->serial = sv->from_run ? ctx->session->run_serial : ctx->session->import_serial;
-    if (!sv->from_run)
-        str_copy(m->origin, ctx->session->imported.path, sizeof m->origin);
-    csv_command_line(m->command, sizeof m->command, cmd, argc, argv);
-}
-
-static void speed_over(const signal_view *sv, size_t i0, size_t i1, view_meta *m)
-{
-    if (sv->rpm) {
-        double sum = 0;
-        for (size_t i = i0; i < i1; i++)
-            sum += sv->rpm[i];
-        speed_trend_range(sv->rpm + i0, i1 - i0, &m->rpm_lo, &m->rpm_hi);
-        m->rpm_mean = sum / (double)(i1 - i0);
-    } else if (sv->rpm_const > 0) {
-        m->rpm_lo = m->rpm_hi = m->rpm_mean = sv->rpm_const;
-    }
 }
 
 const char *freq_unit(const view_meta *m)
@@ -315,65 +80,122 @@ static void map_max(const tf_map *m, size_t *ix, size_t *iy)
             }
 }
 
-/* ---- spectrum ------------------------------------------------------------------- */
+/* ---- options ------------------------------------------------------------------------ */
 
-#define COMMON_KEYS "window", "nfft", "overlap", "scale", "db", "ref", "detrend", "from", "to"
-#define COMMON_TEXT(v, k) {v[k], v[k + 1], v[k + 2], v[k + 3], v[k + 4], v[k + 5], v[k + 6]}
+/* Every analysis takes these, in this order, before its own. */
+#define ANALYSIS_OPTS(T, NFFT_LO, NFFT_NOTE, OVERLAP_NOTE)                                               \
+    OPT_TEXT_(T, a.signal, "signal", NULL, "the signal parameter", "the signal (signals lists them)"),   \
+    OPT_PARAM_(T, a.window, "window", P_WINDOW, NULL, "the window parameter", NULL),                    \
+    OPT_INT_(T, a.nfft, "nfft", NFFT_LO, 16777216, NULL, NFFT_NOTE, "samples per segment"),             \
+    OPT_PARAM_(T, a.overlap, "overlap", P_OVERLAP, NULL, OVERLAP_NOTE, NULL),                           \
+    OPT_PARAM_(T, a.scale, "scale", P_SCALE, NULL, "the scale parameter", NULL),                        \
+    OPT_PARAM_(T, a.db, "db", P_DB, NULL, "the db parameter", NULL),                                    \
+    OPT_TEXT_(T, a.ref, "ref", NULL, "1", "the dB reference, a positive number in the signal's unit"),  \
+    OPT_PARAM_(T, a.detrend, "detrend", P_DETREND, NULL, "the detrend parameter", NULL),                \
+    OPT_QUANTITY_(T, a.from, "from", Q_TIME, "s", NULL, "the start", "the span's start (s)"),           \
+    OPT_QUANTITY_(T, a.to, "to", Q_TIME, "s", NULL, "the end", "the span's end (s)")
 
-/* The opening every analysis shares: its options (keys[0] is "signal",
- * then COMMON_KEYS, then its own), the signal, and the common options
- * with this command's defaults. */
-static int analysis_open(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv, const char *const *keys,
-                         const char **val, size_t nfft_default, double overlap_default, signal_view *sv,
-                         common_opts *o)
+#define NFFT_PARAM_OR(N) "the nfft parameter, or " GS_STR(N) " when it is 0"
+
+static const opt_def spectrum_options[] = {
+    ANALYSIS_OPTS(spectrum_request, 0, "the nfft parameter (0: the span in one segment)",
+                  "the overlap parameter"),
+    OPT_END,
+};
+
+static const opt_def peaks_options[] = {
+    OPT_INT_(peaks_request, n, "n", 1, 1000, GS_STR(PEAKS_N_DEFAULT), NULL, "how many peaks, strongest first"),
+    OPT_TEXT_(peaks_request, min_db, "min_db", NULL, "none", "drop peaks below this level in dB re the "
+              "spectrum's ref"),
+    OPT_END,
+};
+
+static const opt_def stft_options[] = {
+    ANALYSIS_OPTS(stft_request, 2, NFFT_PARAM_OR(STFT_NFFT_DEFAULT), GS_STR(MAP_OVERLAP_DEFAULT)),
+    OPT_END,
+};
+
+static const char *const waterfall_axes[] = {[WATERFALL_TIME] = "time", [WATERFALL_RPM] = "rpm", NULL};
+
+static const opt_def waterfall_options[] = {
+    ANALYSIS_OPTS(waterfall_request, 2, NFFT_PARAM_OR(WATERFALL_NFFT_DEFAULT), "0"),
+    OPT_INT_(waterfall_request, slices, "slices", 2, 1000, GS_STR(WATERFALL_SLICES_DEFAULT), NULL,
+             "how many spectra"),
+    OPT_CHOICE_(waterfall_request, axis, "axis", waterfall_axes, "time", NULL,
+                "slices at evenly spaced times, or speeds of a run-up"),
+    OPT_END,
+};
+
+static const char *const rpmmap_modes[] = {[RPMMAP_TIME] = "time", [RPMMAP_BINS] = "bins", NULL};
+
+static const opt_def rpmmap_options[] = {
+    ANALYSIS_OPTS(rpmmap_request, 2, NFFT_PARAM_OR(RPMMAP_NFFT_DEFAULT), GS_STR(MAP_OVERLAP_DEFAULT)),
+    OPT_TEXT_(rpmmap_request, rpm, "rpm", NULL, "rpm1", "the speed signal"),
+    OPT_QUANTITY_(rpmmap_request, res, "res", Q_FREQ, "Hz", NULL, "from nfft", "the bin spacing (Hz) instead "
+                  "of nfft="),
+    OPT_CHOICE_(rpmmap_request, mode, "mode", rpmmap_modes, "time", NULL,
+                "frames at the speed of their centre, or averaged in speed bins"),
+    OPT_QUANTITY_(rpmmap_request, binwidth, "binwidth", Q_SPEED, "rpm", NULL, "a fiftieth of the speed range",
+                  "the speed bins' width (mode=bins)"),
+    OPT_END,
+};
+
+#define ORDER_OPTS(RES_DEFAULT, OVERLAP_NOTE)                                                              \
+    ANALYSIS_OPTS(order_request, 0, "none: res= sets it", OVERLAP_NOTE),                                  \
+    OPT_TEXT_(order_request, rpm, "rpm", NULL, "rpm1", "the speed signal"),                               \
+    OPT_POSITIVE_(order_request, res, "res", "orders", GS_STR(RES_DEFAULT), NULL,                         \
+                  "the resolution in orders: frames of 1/res revolutions"),                              \
+    OPT_POSITIVE_(order_request, orders, "orders", "", NULL, "all that every speed shows below fs/2",     \
+                  "the highest order kept")
+
+static const opt_def ordermap_options[] = {
+    ORDER_OPTS(ORDERMAP_RES_DEFAULT, GS_STR(MAP_OVERLAP_DEFAULT)),
+    OPT_END,
+};
+
+static const opt_def orderspectrum_options[] = {
+    ORDER_OPTS(ORDERSPECTRUM_RES_DEFAULT, "the overlap parameter"),
+    OPT_END,
+};
+
+/* The request's options from the words, and the command line its view keeps. */
+static int analysis_options(gs_ctx *ctx, const char *cmd, const opt_def *opts, int argc, lex_word *argv,
+                            void *request, const char **command, char *buf, size_t n)
 {
-    if (cmd_options(ctx, cmd, argc, argv, keys, val) != GS_OK)
+    if (opts_parse(cmd, opts, argc, argv, request, &ctx->err) != GS_OK)
         return GS_ERR;
-    const gs_session *s = ctx->session;
-    if (find_signal(ctx, cmd, val[0] ? val[0] : params_text(&s->params, P_SIGNAL), sv) != GS_OK)
-        return GS_ERR;
-    common_text ct = COMMON_TEXT(val, 1);
-    return parse_common(ctx, cmd, &ct, nfft_default, overlap_default, sv->unit, o);
+    csv_command_line(buf, n, cmd, argc, argv);
+    *command = buf;
+    return GS_OK;
 }
+
+/* ---- spectrum ------------------------------------------------------------------- */
 
 static int do_spectrum(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, NULL};
-    const char *val[11];
-    gs_session *s = ctx->session;
-    signal_view sv;
-    common_opts o;
-    if (analysis_open(ctx, "spectrum", argc, argv, keys, val, 0, params_num(&s->params, P_OVERLAP), &sv, &o) != GS_OK)
+    spectrum_request rq;
+    char line[512];
+    if (analysis_options(ctx, "spectrum", spectrum_options, argc, argv, &rq, &rq.a.command, line,
+                         sizeof line) != GS_OK)
         return GS_ERR;
-    size_t i0, i1;
-    double from, to;
-    if (pick_span(ctx, "spectrum", &sv, val[8], val[9], &i0, &i1, &from, &to) != GS_OK)
+    spectrum_result r;
+    if (view_spectrum_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    spectrum sp;
-    gs_err e;
-    if (spectrum_compute(sv.x + i0, i1 - i0, sv.fs, &o.so, &sp, &e) != GS_OK)
-        return cmd_fail(ctx, "spectrum: %s", e.msg);
-    spectrum_free(&s->views.spec);
-    s->views.spec = sp;
-    s->views.spec_count++;
-    view_meta *m = &s->views.spec_m;
-    meta_fill(ctx, m, &sv, from, to, &o, "spectrum", argc, argv);
-    speed_over(&sv, i0, i1, m);
-    size_t best = 1;
-    for (size_t k = 1; k < sp.nbins; k++)
-        if (sp.value[k] > sp.value[best])
-            best = k;
+    const view_meta *m = &ctx->session->views.spec_m;
+    const spectrum *sp = &ctx->session->views.spec;
+    const spectrum_opts *so = &r.a.so;
     char unit[96], rate[48] = "";
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, freq_unit(m));
-    if (!sv.per_sample)
-        snprintf(rate, sizeof rate, " at %.9g Hz", sv.fs);
+    value_unit(unit, sizeof unit, m->unit, so->scale, m->db, m->ref, freq_unit(m));
+    if (!m->per_sample)
+        snprintf(rate, sizeof rate, " at %.9g Hz", r.a.fs);
     fprintf(ctx->out, "spectrum: %s over %.9g .. %.9g %s (%zu samples%s): %zu segment%s of %zu, "
             "%s window, %zu bins of %.6g %s (ENBW %.3g bins); %s, %s\n",
-            sv.name, from, to, time_unit(m), i1 - i0, rate, sp.segments, sp.segments == 1 ? "" : "s", sp.nfft,
-            window_name(o.so.window), sp.nbins, sp.df, freq_unit(m), sp.enbw, scale_phrase(o.so.scale),
-            unit);
+            m->signal, m->from, m->to, time_unit(m), r.a.samples, rate, sp->segments,
+            sp->segments == 1 ? "" : "s", sp->nfft, window_name(so->window), sp->nbins, sp->df, freq_unit(m),
+            sp->enbw, scale_phrase(so->scale), unit);
     fprintf(ctx->out, "spectrum: strongest %.6g %s at %.6g %s (bin %zu)\n",
-            display_value(sp.value[best], o.so.scale, o.db, o.ref), unit, sp.freq[best], freq_unit(m), best);
+            display_value(sp->value[r.strongest], so->scale, m->db, m->ref), unit, sp->freq[r.strongest],
+            freq_unit(m), r.strongest);
     return GS_OK;
 }
 
@@ -397,85 +219,39 @@ const command_def cmd_spectrum = {
     "plot spectrum use the result.  docs/analysis.md has the formulas.",
     COMPLETE_NONE, 0,
     NULL,
+    spectrum_options,
 };
 
 /* ---- peaks ---------------------------------------------------------------------- */
 
 static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"n", "min_db", NULL};
-    const char *val[2];
-    if (cmd_options(ctx, "peaks", argc, argv, keys, val) != GS_OK)
+    peaks_request rq;
+    char line[512];
+    if (analysis_options(ctx, "peaks", peaks_options, argc, argv, &rq, &rq.command, line, sizeof line) != GS_OK)
         return GS_ERR;
-    gs_session *s = ctx->session;
-    analysis_views *v = &s->views;
-    if (!v->spec_m.valid)
-        return cmd_fail(ctx, "peaks: no spectrum yet: compute one first (spectrum)");
-    long n = 10;
-    if (val[0] && parse_count(ctx, "peaks", "n", val[0], 1, 1000, &n) != GS_OK)
+    peaks_result r;
+    if (view_peaks_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    double min_value = 0;
-    const spectrum *sp = &v->spec;
+    const analysis_views *v = &ctx->session->views;
     const view_meta *sm = &v->spec_m;
-    if (val[1]) {
-        char *end;
-        errno = 0;
-        double d = strtod(val[1], &end);
-        if (!*val[1] || *end || errno || !isfinite(d))
-            return cmd_fail(ctx, "peaks: min_db must be a level in dB re %g %s, got '%s'", sm->ref,
-                            sm->unit, val[1]);
-        min_value = sm->ref * pow(10, d / (is_power(sp->opts.scale) ? 10 : 20));
-    }
-    spectral_peak *pk = malloc((size_t)n * sizeof *pk);
-    if (!pk)
-        return cmd_fail(ctx, "peaks: out of memory");
-    size_t count = peaks_find(sp, min_value, pk, (size_t)n);
-    /* labels need one speed: the run's, steady over the span */
-    char note[256] = "";
-    int labelled = 0;
-    kinematics kin;
-    memset(&kin, 0, sizeof kin);
-    double tol = sp->df;
-    if (sm->per_sample) {
-        snprintf(note, sizeof note, "no sampling rate: the peaks are unlabelled");
-    } else if (sm->rpm_mean <= 0) {
-        snprintf(note, sizeof note, "'%s' has no speed: the peaks are unlabelled (import rpm= gives one)",
-                 sm->signal);
-    } else if (sm->rpm_hi - sm->rpm_lo > 0.01 * sm->rpm_mean) {
-        snprintf(note, sizeof note, "the speed varies over the span (%.6g .. %.6g rpm): the peaks are "
-                 "unlabelled (orderspectrum and rpmmap follow a varying speed)", sm->rpm_lo, sm->rpm_hi);
-    } else {
-        /* the teeth the run had, or the session's for an imported signal */
-        const gs_params *p = sm->from_run ? &s->run_params : &s->params;
-        kinematics_at(sm->rpm_mean, params_int(p, P_Z1), params_int(p, P_Z2), params_int(p, P_Z3),
-                      params_int(p, P_Z4), &kin);
-        peaks_label(pk, count, &kin, tol);
-        labelled = 1;
-    }
-    free(v->peaks);
-    v->peaks = pk;
-    v->npeaks = count;
-    v->labelled = labelled;
-    v->kin = kin;
-    v->tol = tol;
-    v->peaks_m = *sm;
-    v->peaks_of = v->spec_count;
-    csv_command_line(v->peaks_m.command, sizeof v->peaks_m.command, "peaks", argc, argv);
+    const spectrum *sp = &v->spec;
     char unit[96];
     value_unit(unit, sizeof unit, sm->unit, sp->opts.scale, sm->db, sm->ref, freq_unit(sm));
     for (char *c = unit; *c; c++)
         if (*c == ' ')
             *c = '_';   /* one word per column */
     fprintf(ctx->out, "freq_%s amplitude unit label\n", freq_unit(sm));
-    for (size_t i = 0; i < count; i++)
-        fprintf(ctx->out, "%-12.6f %-12.6g %s %s\n", pk[i].freq,
-                display_value(pk[i].value, sp->opts.scale, sm->db, sm->ref), unit,
-                pk[i].label[0] ? pk[i].label : "-");
-    if (labelled)
+    for (size_t i = 0; i < v->npeaks; i++)
+        fprintf(ctx->out, "%-12.6f %-12.6g %s %s\n", v->peaks[i].freq,
+                display_value(v->peaks[i].value, sp->opts.scale, sm->db, sm->ref), unit,
+                v->peaks[i].label[0] ? v->peaks[i].label : "-");
+    if (v->labelled)
         fprintf(ctx->out, "labels at %.6g rpm: fr1 %.6g, fr2 %.6g, fr3 %.6g, fm1 %.6g, fm2 %.6g Hz, "
-                "within %.3g Hz\n", sm->rpm_mean, kin.fr[0], kin.fr[1], kin.fr[2], kin.fm[0], kin.fm[1], tol);
+                "within %.3g Hz\n", sm->rpm_mean, v->kin.fr[0], v->kin.fr[1], v->kin.fr[2], v->kin.fm[0],
+                v->kin.fm[1], v->tol);
     else
-        fprintf(ctx->out, "note: %s\n", note);
+        fprintf(ctx->out, "note: %s\n", r.note);
     return GS_OK;
 }
 
@@ -499,45 +275,36 @@ const command_def cmd_peaks = {
     "with a note that says why.",
     COMPLETE_NONE, 0,
     NULL,
+    peaks_options,
 };
 
 /* ---- stft and waterfall --------------------------------------------------------------- */
 
 static int do_stft(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, NULL};
-    const char *val[11];
-    gs_session *s = ctx->session;
-    signal_view sv;
-    common_opts o;
-    if (analysis_open(ctx, "stft", argc, argv, keys, val, 1024, 0.75, &sv, &o) != GS_OK)
+    stft_request rq;
+    char line[512];
+    if (analysis_options(ctx, "stft", stft_options, argc, argv, &rq, &rq.a.command, line, sizeof line) != GS_OK)
         return GS_ERR;
-    size_t i0, i1;
-    double from, to;
-    if (pick_span(ctx, "stft", &sv, val[8], val[9], &i0, &i1, &from, &to) != GS_OK)
+    stft_result r;
+    if (view_stft_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    tf_map m;
-    gs_err e;
-    if (stft_compute(sv.x + i0, i1 - i0, sv.fs, from, &o.so, &m, &e) != GS_OK)
-        return cmd_fail(ctx, "stft: %s", e.msg);
-    tf_map_free(&s->views.stft);
-    s->views.stft = m;
-    view_meta *vm = &s->views.stft_m;
-    meta_fill(ctx, vm, &sv, from, to, &o, "stft", argc, argv);
-    speed_over(&sv, i0, i1, vm);
+    const view_meta *vm = &ctx->session->views.stft_m;
+    const tf_map *m = &ctx->session->views.stft;
+    const spectrum_opts *so = &r.a.so;
     size_t ix, iy;
-    map_max(&m, &ix, &iy);
+    map_max(m, &ix, &iy);
     char unit[96];
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, freq_unit(vm));
-    size_t step = m.nx > 1 ? (size_t)llround((m.x[1] - m.x[0]) * sv.fs) : m.nfft;
+    value_unit(unit, sizeof unit, vm->unit, so->scale, vm->db, vm->ref, freq_unit(vm));
+    size_t step = m->nx > 1 ? (size_t)llround((m->x[1] - m->x[0]) * r.a.fs) : m->nfft;
     fprintf(ctx->out, "stft: %s over %.9g .. %.9g %s: %zu frames of %zu samples every %zu (%.3g %% overlap), "
             "centred at %.6g .. %.6g %s; %zu bins of %.6g %s; %s window, %s, %s\n",
-            sv.name, from, to, time_unit(vm), m.nx, m.nfft, step, 100.0 * (double)(m.nfft - step) / (double)m.nfft,
-            m.x[0], m.x[m.nx - 1], time_unit(vm), m.ny, m.df, freq_unit(vm), window_name(o.so.window),
-            scale_phrase(o.so.scale), unit);
+            vm->signal, vm->from, vm->to, time_unit(vm), m->nx, m->nfft, step,
+            100.0 * (double)(m->nfft - step) / (double)m->nfft, m->x[0], m->x[m->nx - 1], time_unit(vm), m->ny,
+            m->df, freq_unit(vm), window_name(so->window), scale_phrase(so->scale), unit);
     fprintf(ctx->out, "stft: strongest %.6g %s at %.6g %s, %.6g %s\n",
-            display_value(m.v[ix * m.ny + iy], o.so.scale, o.db, o.ref), unit, m.x[ix], time_unit(vm),
-            m.y[iy], freq_unit(vm));
+            display_value(m->v[ix * m->ny + iy], so->scale, vm->db, vm->ref), unit, m->x[ix], time_unit(vm),
+            m->y[iy], freq_unit(vm));
     return GS_OK;
 }
 
@@ -553,50 +320,29 @@ const command_def cmd_stft = {
     "matrix is kept for plot stft and export stft.",
     COMPLETE_NONE, 0,
     NULL,
+    stft_options,
 };
 
 static int do_waterfall(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, "slices", "axis", NULL};
-    const char *val[13];
-    gs_session *s = ctx->session;
-    signal_view sv;
-    common_opts o;
-    if (analysis_open(ctx, "waterfall", argc, argv, keys, val, 4096, 0, &sv, &o) != GS_OK)
+    waterfall_request rq;
+    char line[512];
+    if (analysis_options(ctx, "waterfall", waterfall_options, argc, argv, &rq, &rq.a.command, line,
+                         sizeof line) != GS_OK)
         return GS_ERR;
-    long slices = 20;
-    if (val[10] && parse_count(ctx, "waterfall", "slices", val[10], 2, 1000, &slices) != GS_OK)
+    waterfall_result r;
+    if (view_waterfall_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    int by_rpm = 0;
-    if (val[11]) {
-        if (!strcmp(val[11], "rpm"))
-            by_rpm = 1;
-        else if (strcmp(val[11], "time"))
-            return cmd_fail(ctx, "waterfall: axis must be time or rpm, got '%s'", val[11]);
-    }
-    if (by_rpm && !sv.rpm)
-        return cmd_fail(ctx, "waterfall: axis=rpm needs the speed of a run, and '%s' has none", sv.name);
-    size_t i0, i1;
-    double from, to;
-    if (pick_span(ctx, "waterfall", &sv, val[8], val[9], &i0, &i1, &from, &to) != GS_OK)
-        return GS_ERR;
-    tf_map m;
-    gs_err e;
-    if (waterfall_compute(sv.x + i0, i1 - i0, sv.fs, from, by_rpm ? sv.rpm + i0 : NULL, &o.so,
-                          (size_t)slices, &m, &e) != GS_OK)
-        return cmd_fail(ctx, "waterfall: %s", e.msg);
-    tf_map_free(&s->views.wf);
-    s->views.wf = m;
-    s->views.wf_rpm = by_rpm;
-    view_meta *vm = &s->views.wf_m;
-    meta_fill(ctx, vm, &sv, from, to, &o, "waterfall", argc, argv);
-    speed_over(&sv, i0, i1, vm);
+    const analysis_views *v = &ctx->session->views;
+    const view_meta *vm = &v->wf_m;
+    const tf_map *m = &v->wf;
+    const spectrum_opts *so = &r.a.so;
     char unit[96];
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, freq_unit(vm));
+    value_unit(unit, sizeof unit, vm->unit, so->scale, vm->db, vm->ref, freq_unit(vm));
     fprintf(ctx->out, "waterfall: %s, %zu slices of %zu samples at %s %.6g .. %.6g %s; %zu bins of %.6g %s; "
-            "%s window, %s, %s\n", sv.name, m.nx, m.nfft, by_rpm ? "speeds" : "times", m.x[0],
-            m.x[m.nx - 1], by_rpm ? "rpm" : time_unit(vm), m.ny, m.df, freq_unit(vm),
-            window_name(o.so.window), scale_phrase(o.so.scale), unit);
+            "%s window, %s, %s\n", vm->signal, m->nx, m->nfft, v->wf_rpm ? "speeds" : "times", m->x[0],
+            m->x[m->nx - 1], v->wf_rpm ? "rpm" : time_unit(vm), m->ny, m->df, freq_unit(vm),
+            window_name(so->window), scale_phrase(so->scale), unit);
     return GS_OK;
 }
 
@@ -612,109 +358,37 @@ const command_def cmd_waterfall = {
     "3D waterfall FFT: plot waterfall draws it, export waterfall writes it.",
     COMPLETE_NONE, 0,
     NULL,
+    waterfall_options,
 };
 
 /* ---- rpm and order maps ---------------------------------------------------------------- */
 
-/* The speed signal of a map: rpm=NAME (default rpm1), as long as the signal. */
-static int find_speed(gs_ctx *ctx, const char *cmd, const signal_view *sv, const char *name,
-                      const double **rpm)
-{
-    signal_view r;
-    if (!name) {
-        if (!sv->rpm)
-            return cmd_fail(ctx, "%s: '%s' has no speed signal (a run's rpm1, or rpm=NAME)", cmd, sv->name);
-        *rpm = sv->rpm;
-        return GS_OK;
-    }
-    if (find_signal(ctx, cmd, name, &r) != GS_OK)
-        return GS_ERR;
-    if (r.n != sv->n)
-        return cmd_fail(ctx, "%s: speed signal '%s' has %zu samples, '%s' %zu", cmd, name, r.n,
-                        sv->name, sv->n);
-    *rpm = r.x;
-    return GS_OK;
-}
-
-static size_t even_round(double v)
-{
-    size_t n = (size_t)llround(v / 2) * 2;
-    return n < 2 ? 2 : n;
-}
-
 static int do_rpmmap(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "mode", "binwidth", NULL};
-    const char *val[15];
-    gs_session *s = ctx->session;
-    signal_view sv;
-    common_opts o;
-    if (analysis_open(ctx, "rpmmap", argc, argv, keys, val, 1024, 0.75, &sv, &o) != GS_OK)
+    rpmmap_request rq;
+    char line[512];
+    if (analysis_options(ctx, "rpmmap", rpmmap_options, argc, argv, &rq, &rq.a.command, line, sizeof line) != GS_OK)
         return GS_ERR;
-    const double *rpm;
-    if (find_speed(ctx, "rpmmap", &sv, val[10], &rpm) != GS_OK)
+    rpmmap_result r;
+    if (view_rpmmap_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    if (val[11]) {
-        if (o.nfft_given)
-            return cmd_fail(ctx, "rpmmap: give res= or nfft=, not both");
-        double res;
-        gs_err e;
-        if (quantity_parse(val[11], Q_FREQ, "Hz", "res", &res, &e) != GS_OK)
-            return cmd_fail(ctx, "rpmmap: %s", e.msg);
-        if (!(res > 0))
-            return cmd_fail(ctx, "rpmmap: res must be positive, got %g Hz", res);
-        o.so.nfft = even_round(sv.fs / res);
-    }
-    rpmmap_mode mode = RPMMAP_TIME;
-    if (val[12]) {
-        if (!strcmp(val[12], "bins"))
-            mode = RPMMAP_BINS;
-        else if (strcmp(val[12], "time"))
-            return cmd_fail(ctx, "rpmmap: mode must be time or bins, got '%s'", val[12]);
-    }
-    size_t i0, i1;
-    double from, to;
-    if (pick_span(ctx, "rpmmap", &sv, val[8], val[9], &i0, &i1, &from, &to) != GS_OK)
-        return GS_ERR;
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t i = i0; i < i1; i++) {
-        lo = rpm[i] < lo ? rpm[i] : lo;
-        hi = rpm[i] > hi ? rpm[i] : hi;
-    }
-    double binwidth = (hi - lo) / 50;
-    if (val[13]) {
-        gs_err e;
-        if (mode != RPMMAP_BINS)
-            return cmd_fail(ctx, "rpmmap: binwidth= applies to mode=bins");
-        if (quantity_parse(val[13], Q_SPEED, "rpm", "binwidth", &binwidth, &e) != GS_OK)
-            return cmd_fail(ctx, "rpmmap: %s", e.msg);
-        binwidth *= 60 / (2 * 3.14159265358979323846);     /* rad/s to rpm */
-        if (!(binwidth > 0))
-            return cmd_fail(ctx, "rpmmap: binwidth must be positive, got %g rpm", binwidth);
-    }
-    tf_map m;
-    gs_err e;
-    if (rpmmap_compute(sv.x + i0, rpm + i0, i1 - i0, sv.fs, &o.so, mode, binwidth, &m, &e) != GS_OK)
-        return cmd_fail(ctx, "rpmmap: %s", e.msg);
-    tf_map_free(&s->views.rpmmap);
-    s->views.rpmmap = m;
-    s->views.rpmmap_bins = mode == RPMMAP_BINS;
-    view_meta *vm = &s->views.rpmmap_m;
-    meta_fill(ctx, vm, &sv, from, to, &o, "rpmmap", argc, argv);
-    vm->rpm_lo = lo;
-    vm->rpm_hi = hi;
+    const analysis_views *v = &ctx->session->views;
+    const view_meta *vm = &v->rpmmap_m;
+    const tf_map *m = &v->rpmmap;
+    const spectrum_opts *so = &r.a.so;
+    const char *speed = rq.rpm.given ? rq.rpm.v : "rpm1";
     char unit[96];
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, freq_unit(vm));
-    if (mode == RPMMAP_TIME)
+    value_unit(unit, sizeof unit, vm->unit, so->scale, vm->db, vm->ref, freq_unit(vm));
+    if (!v->rpmmap_bins)
         fprintf(ctx->out, "rpmmap: %s against %s, %.6g .. %.6g rpm: %zu frames of %zu samples (%.3g %% "
                 "overlap), each at the speed of its centre; %zu bins of %.6g Hz; %s window, %s, %s\n",
-                sv.name, val[10] ? val[10] : "rpm1", lo, hi, m.nx, m.nfft, 100 * o.so.overlap, m.ny, m.df,
-                window_name(o.so.window), scale_phrase(o.so.scale), unit);
+                vm->signal, speed, vm->rpm_lo, vm->rpm_hi, m->nx, m->nfft, 100 * so->overlap, m->ny, m->df,
+                window_name(so->window), scale_phrase(so->scale), unit);
     else
         fprintf(ctx->out, "rpmmap: %s against %s, %.6g .. %.6g rpm: frames of %zu samples (%.3g %% overlap) "
                 "averaged in %zu bins of %.6g rpm; %zu bins of %.6g Hz; %s window, %s, %s\n",
-                sv.name, val[10] ? val[10] : "rpm1", lo, hi, m.nfft, 100 * o.so.overlap, m.nx, binwidth,
-                m.ny, m.df, window_name(o.so.window), scale_phrase(o.so.scale), unit);
+                vm->signal, speed, vm->rpm_lo, vm->rpm_hi, m->nfft, 100 * so->overlap, m->nx, r.binwidth,
+                m->ny, m->df, window_name(so->window), scale_phrase(so->scale), unit);
     return GS_OK;
 }
 
@@ -733,89 +407,30 @@ const command_def cmd_rpmmap = {
     "speed varies by less than 2 % is refused: the map needs a run-up.",
     COMPLETE_NONE, 0,
     NULL,
+    rpmmap_options,
 };
-
-/* The angle-domain signal of ordermap and orderspectrum. */
-static int order_common(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv, signal_view *sv,
-                        common_opts *o, order_signal *os, double res_default, double *res,
-                        double *orders, size_t *i0, size_t *i1, double *from, double *to,
-                        double overlap_default)
-{
-    static const char *const keys[] = {"signal", COMMON_KEYS, "rpm", "res", "orders", NULL};
-    const char *val[14];
-    if (analysis_open(ctx, cmd, argc, argv, keys, val, 0, overlap_default, sv, o) != GS_OK)
-        return GS_ERR;
-    if (o->nfft_given)
-        return cmd_fail(ctx, "%s: the frame length is set by res= (in orders), not nfft=", cmd);
-    if (sv->per_sample)
-        return cmd_fail(ctx, "%s: order tracking needs a sampling rate, and '%s' has none", cmd, sv->name);
-    const double *rpm;
-    if (find_speed(ctx, cmd, sv, val[10], &rpm) != GS_OK)
-        return GS_ERR;
-    *res = res_default;
-    if (val[11] && parse_positive(ctx, cmd, "res", val[11], "orders", res) != GS_OK)
-        return GS_ERR;
-    if (pick_span(ctx, cmd, sv, val[8], val[9], i0, i1, from, to) != GS_OK)
-        return GS_ERR;
-    double hi = 0;
-    for (size_t i = *i0; i < *i1; i++)
-        hi = fmax(hi, rpm[i]);
-    /* by default the orders every speed of the span shows below fs/2 */
-    *orders = hi > 0 ? floor(0.5 * sv->fs / (hi / 60)) : 0;
-    if (val[12] && parse_positive(ctx, cmd, "orders", val[12], "", orders) != GS_OK)
-        return GS_ERR;
-    gs_err e;
-    if (order_resample(sv->x + *i0, rpm + *i0, *i1 - *i0, sv->fs, *orders, os, &e) != GS_OK)
-        return cmd_fail(ctx, "%s: %s", cmd, e.msg);
-    o->so.nfft = even_round(os->spr / *res);
-    if (o->so.nfft > os->n) {
-        double revs = os->revs;
-        order_signal_free(os);
-        return cmd_fail(ctx, "%s: a resolution of %g orders needs frames of %.3g revolutions, and the "
-                        "span covers %.3g (raise res=)", cmd, *res, 1 / *res, revs);
-    }
-    return GS_OK;
-}
 
 static int do_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    signal_view sv;
-    common_opts o;
-    order_signal os;
-    double res, orders, from, to;
-    size_t i0, i1;
-    if (order_common(ctx, "ordermap", argc, argv, &sv, &o, &os, 0.5, &res, &orders, &i0, &i1, &from, &to,
-                     0.75) != GS_OK)
+    order_request rq;
+    char line[512];
+    if (analysis_options(ctx, "ordermap", ordermap_options, argc, argv, &rq, &rq.a.command, line,
+                         sizeof line) != GS_OK)
         return GS_ERR;
-    tf_map m;
-    gs_err e;
-    int rc = ordermap_compute(&os, &o.so, &m, &e);
-    /* above orders= lies the decimation filter's transition: not shown */
-    size_t keep = m.ny;
-    while (rc == GS_OK && keep > 2 && m.y[keep - 1] > orders * (1 + 1e-9))
-        keep--;
-    if (rc == GS_OK && keep < m.ny) {
-        for (size_t i = 0; i < m.nx; i++)
-            memmove(m.v + i * keep, m.v + i * m.ny, keep * sizeof *m.v);
-        m.ny = keep;
-    }
-    double spr = os.spr, revs = os.revs;
-    order_signal_free(&os);
-    if (rc != GS_OK)
-        return cmd_fail(ctx, "ordermap: %s", e.msg);
-    gs_session *s = ctx->session;
-    tf_map_free(&s->views.ordermap);
-    s->views.ordermap = m;
-    view_meta *vm = &s->views.ordermap_m;
-    meta_fill(ctx, vm, &sv, from, to, &o, "ordermap", argc, argv);
-    speed_over(&sv, i0, i1, vm);
+    order_result r;
+    if (view_ordermap_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
+        return GS_ERR;
+    const view_meta *vm = &ctx->session->views.ordermap_m;
+    const tf_map *m = &ctx->session->views.ordermap;
+    const spectrum_opts *so = &r.a.so;
     char unit[96];
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, "order");
+    value_unit(unit, sizeof unit, vm->unit, so->scale, vm->db, vm->ref, "order");
     fprintf(ctx->out, "ordermap: %s over %.9g .. %.9g s, %.6g revolutions resampled at %.6g samples per "
             "revolution (orders up to %.6g): %zu frames of %.3g revolutions (%.3g %% overlap), each at the "
             "speed of its centre; %zu bins of %.6g orders; %s window, %s, %s\n",
-            sv.name, from, to, revs, spr, fmin(orders, spr / 2), m.nx, (double)m.nfft / spr,
-            100 * o.so.overlap, m.ny, m.df, window_name(o.so.window), scale_phrase(o.so.scale), unit);
+            vm->signal, vm->from, vm->to, r.revs, r.spr, fmin(r.orders, r.spr / 2), m->nx,
+            (double)m->nfft / r.spr, 100 * so->overlap, m->ny, m->df, window_name(so->window),
+            scale_phrase(so->scale), unit);
     return GS_OK;
 }
 
@@ -835,45 +450,31 @@ const command_def cmd_ordermap = {
     "are transformed as by stft and placed at the speed at their centre.",
     COMPLETE_NONE, 0,
     NULL,
+    ordermap_options,
 };
 
 static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    signal_view sv;
-    common_opts o;
-    order_signal os;
-    double res, orders, from, to;
-    size_t i0, i1;
-    gs_session *s = ctx->session;
-    if (order_common(ctx, "orderspectrum", argc, argv, &sv, &o, &os, 0.1, &res, &orders, &i0, &i1, &from, &to,
-                     params_num(&s->params, P_OVERLAP)) != GS_OK)
+    order_request rq;
+    char line[512];
+    if (analysis_options(ctx, "orderspectrum", orderspectrum_options, argc, argv, &rq, &rq.a.command, line,
+                         sizeof line) != GS_OK)
         return GS_ERR;
-    spectrum sp;
-    gs_err e;
-    int rc = spectrum_compute(os.x, os.n, os.spr, &o.so, &sp, &e);
-    while (rc == GS_OK && sp.nbins > 3 && sp.freq[sp.nbins - 1] > orders * (1 + 1e-9))
-        sp.nbins--;     /* above orders= lies the decimation filter's transition */
-    double spr = os.spr, revs = os.revs;
-    order_signal_free(&os);
-    if (rc != GS_OK)
-        return cmd_fail(ctx, "orderspectrum: %s", e.msg);
-    spectrum_free(&s->views.orderspec);
-    s->views.orderspec = sp;
-    view_meta *vm = &s->views.orderspec_m;
-    meta_fill(ctx, vm, &sv, from, to, &o, "orderspectrum", argc, argv);
-    speed_over(&sv, i0, i1, vm);
-    size_t best = 1;
-    for (size_t k = 1; k < sp.nbins; k++)
-        if (sp.value[k] > sp.value[best])
-            best = k;
+    order_result r;
+    if (view_orderspectrum_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
+        return GS_ERR;
+    const view_meta *vm = &ctx->session->views.orderspec_m;
+    const spectrum *sp = &ctx->session->views.orderspec;
+    const spectrum_opts *so = &r.a.so;
     char unit[96];
-    value_unit(unit, sizeof unit, sv.unit, o.so.scale, o.db, o.ref, "order");
+    value_unit(unit, sizeof unit, vm->unit, so->scale, vm->db, vm->ref, "order");
     fprintf(ctx->out, "orderspectrum: %s over %.9g .. %.9g s, %.6g revolutions at %.6g samples per "
             "revolution (orders up to %.6g): %zu segments of %.3g revolutions, %s window, %zu bins of %.6g "
-            "orders; %s, %s\n", sv.name, from, to, revs, spr, fmin(orders, spr / 2), sp.segments,
-            (double)sp.nfft / spr, window_name(o.so.window), sp.nbins, sp.df, scale_phrase(o.so.scale), unit);
+            "orders; %s, %s\n", vm->signal, vm->from, vm->to, r.revs, r.spr, fmin(r.orders, r.spr / 2),
+            sp->segments, (double)sp->nfft / r.spr, window_name(so->window), sp->nbins, sp->df,
+            scale_phrase(so->scale), unit);
     fprintf(ctx->out, "orderspectrum: strongest %.6g %s at order %.6g\n",
-            display_value(sp.value[best], o.so.scale, o.db, o.ref), unit, sp.freq[best]);
+            display_value(sp->value[r.strongest], so->scale, vm->db, vm->ref), unit, sp->freq[r.strongest]);
     return GS_OK;
 }
 
@@ -889,6 +490,7 @@ const command_def cmd_orderspectrum = {
     "z1 = 30, whatever the speed did.",
     COMPLETE_NONE, 0,
     NULL,
+    orderspectrum_options,
 };
 
 /* ---- exports ----------------------------------------------------------------------------- */

@@ -81,5 +81,5 @@ const command_def cmd_export = {
     "overwrite is on).",
     COMPLETE_FILE,
     0,
-    export_whats,
+    export_whats, NULL,
 };

@@ -44,7 +44,7 @@ const command_def cmd_help = {
     "its value, meaning, unit, range, default and source.",
     COMPLETE_COMMAND,
     0,
-    NULL,
+    NULL, NULL,
 };
 
 static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
@@ -119,7 +119,7 @@ const command_def cmd_status = {
     "computed result.",
     COMPLETE_NONE,
     1,
-    NULL,
+    NULL, NULL,
 };
 
 static int do_quit(gs_ctx *ctx, int argc, lex_word *argv)
@@ -143,5 +143,5 @@ const command_def cmd_quit = {
     "unsaved changes is pointed out once, and a second quit leaves.",
     COMPLETE_NONE,
     1,
-    NULL,
+    NULL, NULL,
 };

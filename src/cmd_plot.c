@@ -914,5 +914,5 @@ const command_def cmd_plot = {
     "that is not a PNG is not (unless overwrite is on).  gnuplot is run as a\n"
     "child process (GEARSCOPE_GNUPLOT names another program); its errors come\n"
     "back as 'plot: gnuplot said: ...'.",
-    COMPLETE_FILE, 0, kinds,
+    COMPLETE_FILE, 0, kinds, NULL,
 };

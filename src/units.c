@@ -133,3 +133,15 @@ int quantity_parse(const char *text, quantity_kind kind,
     *si = v * f;
     return GS_OK;
 }
+
+int positive_parse(const char *text, const char *what, const char *unit, double *out, gs_err *e)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (!*text || *end || errno || !(v > 0) || !isfinite(v))
+        return gs_fail(e, "%s must be a positive number%s%s, got '%s'", what, unit[0] ? " in " : "", unit,
+                       text);
+    *out = v;
+    return GS_OK;
+}

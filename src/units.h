@@ -48,6 +48,10 @@ int quantity_parse(const char *text, quantity_kind kind,
                    const char *display_unit, const char *what,
                    double *si, gs_err *e);
 
+/* A plain number above 0 ("ref must be a positive number in m/s^2, got
+ * 'x'"); `unit` only names what the number is in ("" for none). */
+int positive_parse(const char *text, const char *what, const char *unit, double *out, gs_err *e);
+
 /* Split "50um" into its number and unit text.  Returns GS_ERR when the text
  * does not start with a number; *unit points into text (may be ""). */
 int number_split(const char *text, double *number, const char **unit);

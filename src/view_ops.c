@@ -1,0 +1,356 @@
+/* view_ops.c - spectrum, peaks, stft, waterfall, rpmmap, ordermap and
+ * orderspectrum as session operations (see view_ops.h).  The numbers come
+ * from analysis.c; this file picks the signal and span, takes the defaults
+ * from the analysis parameters, and keeps the result in the session. */
+#define _POSIX_C_SOURCE 200809L
+#include "view_ops.h"
+#include "strutil.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* An analysis's signal, span and spectral options, defaults resolved. */
+typedef struct analysis_setup {
+    signal_view sv;
+    spectrum_opts so;
+    int db;
+    double ref;
+    view_span span;
+} analysis_setup;
+
+/* The signal, then the common options with this command's defaults (the
+ * span is picked apart: some commands check their own options first). */
+static int analysis_open(const gs_session *s, const char *cmd, const analysis_request *a,
+                         size_t nfft_default, double overlap_default, analysis_setup *o, gs_err *e)
+{
+    const gs_params *p = &s->params;
+    memset(o, 0, sizeof *o);
+    if (view_find_signal(s, cmd, a->signal.given ? a->signal.v : params_text(p, P_SIGNAL), &o->sv, e) != GS_OK)
+        return GS_ERR;
+    o->so.window = (window_kind)(a->window.given ? a->window.v : params_int(p, P_WINDOW));
+    o->so.scale = (spectrum_scale)(a->scale.given ? a->scale.v : params_int(p, P_SCALE));
+    o->so.detrend = (a->detrend.given ? a->detrend.v : params_int(p, P_DETREND)) == 0;
+    o->so.nfft = a->nfft.given ? (size_t)a->nfft.v
+                 : params_int(p, P_NFFT) ? (size_t)params_int(p, P_NFFT) : nfft_default;
+    o->so.overlap = a->overlap.given ? a->overlap.v : overlap_default;
+    o->db = a->db.given ? (int)a->db.v : params_int(p, P_DB);
+    o->ref = 1;
+    gs_err pe;
+    if (a->ref.given && positive_parse(a->ref.v, "ref", o->sv.unit, &o->ref, &pe) != GS_OK)
+        return gs_fail(e, "%s: %s", cmd, pe.msg);
+    return GS_OK;
+}
+
+static int analysis_span(const char *cmd, const analysis_request *a, analysis_setup *o, gs_err *e)
+{
+    return view_pick_span(&o->sv, cmd, &a->from, &a->to, &o->span, e);
+}
+
+static void meta_fill(const gs_session *s, view_meta *m, const analysis_setup *o, const char *command)
+{
+    const signal_view *sv = &o->sv;
+    memset(m, 0, sizeof *m);
+    m->valid = 1;
+    str_copy(m->signal, sv->name, sizeof m->signal);
+    str_copy(m->unit, sv->unit, sizeof m->unit);
+    m->per_sample = sv->per_sample;
+    m->from_run = sv->from_run;
+    m->from = o->span.from;
+    m->to = o->span.to;
+    m->db = o->db;
+    m->ref = o->ref;
+    m->serial = sv->from_run ? s->run_serial : s->import_serial;
+    if (!sv->from_run)
+        str_copy(m->origin, s->imported.path, sizeof m->origin);
+    str_copy(m->command, command ? command : "", sizeof m->command);
+}
+
+static void result_fill(analysis_result *r, const analysis_setup *o)
+{
+    r->samples = o->span.i1 - o->span.i0;
+    r->fs = o->sv.fs;
+    r->so = o->so;
+}
+
+static size_t strongest_bin(const spectrum *sp)
+{
+    size_t best = 1;
+    for (size_t k = 1; k < sp->nbins; k++)
+        if (sp->value[k] > sp->value[best])
+            best = k;
+    return best;
+}
+
+static size_t even_round(double v)
+{
+    size_t n = (size_t)llround(v / 2) * 2;
+    return n < 2 ? 2 : n;
+}
+
+/* ---- spectrum and peaks ---------------------------------------------------- */
+
+int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_result *r, gs_err *e)
+{
+    analysis_setup o;
+    if (analysis_open(s, "spectrum", &rq->a, 0, params_num(&s->params, P_OVERLAP), &o, e) != GS_OK ||
+        analysis_span("spectrum", &rq->a, &o, e) != GS_OK)
+        return GS_ERR;
+    spectrum sp;
+    gs_err ae;
+    if (spectrum_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, &o.so, &sp, &ae) != GS_OK)
+        return gs_fail(e, "spectrum: %s", ae.msg);
+    spectrum_free(&s->views.spec);
+    s->views.spec = sp;
+    s->views.spec_count++;
+    meta_fill(s, &s->views.spec_m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, &s->views.spec_m);
+    result_fill(&r->a, &o);
+    r->strongest = strongest_bin(&sp);
+    return GS_OK;
+}
+
+int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, gs_err *e)
+{
+    analysis_views *v = &s->views;
+    if (!v->spec_m.valid)
+        return gs_fail(e, "peaks: no spectrum yet: compute one first (spectrum)");
+    long n = rq->n.given ? rq->n.v : PEAKS_N_DEFAULT;
+    double min_value = 0;
+    const spectrum *sp = &v->spec;
+    const view_meta *sm = &v->spec_m;
+    if (rq->min_db.given) {
+        const char *t = rq->min_db.v;
+        char *end;
+        errno = 0;
+        double d = strtod(t, &end);
+        if (!*t || *end || errno || !isfinite(d))
+            return gs_fail(e, "peaks: min_db must be a level in dB re %g %s, got '%s'", sm->ref, sm->unit, t);
+        min_value = sm->ref * pow(10, d / (scale_is_power(sp->opts.scale) ? 10 : 20));
+    }
+    spectral_peak *pk = malloc((size_t)n * sizeof *pk);
+    if (!pk)
+        return gs_fail(e, "peaks: out of memory");
+    size_t count = peaks_find(sp, min_value, pk, (size_t)n);
+    /* labels need one speed: the run's, steady over the span */
+    r->note[0] = '\0';
+    int labelled = 0;
+    kinematics kin;
+    memset(&kin, 0, sizeof kin);
+    double tol = sp->df;
+    if (sm->per_sample) {
+        snprintf(r->note, sizeof r->note, "no sampling rate: the peaks are unlabelled");
+    } else if (sm->rpm_mean <= 0) {
+        snprintf(r->note, sizeof r->note, "'%s' has no speed: the peaks are unlabelled (import rpm= gives one)",
+                 sm->signal);
+    } else if (sm->rpm_hi - sm->rpm_lo > 0.01 * sm->rpm_mean) {
+        snprintf(r->note, sizeof r->note, "the speed varies over the span (%.6g .. %.6g rpm): the peaks are "
+                 "unlabelled (orderspectrum and rpmmap follow a varying speed)", sm->rpm_lo, sm->rpm_hi);
+    } else {
+        /* the teeth the run had, or the session's for an imported signal */
+        const gs_params *p = sm->from_run ? &s->run_params : &s->params;
+        kinematics_at(sm->rpm_mean, params_int(p, P_Z1), params_int(p, P_Z2), params_int(p, P_Z3),
+                      params_int(p, P_Z4), &kin);
+        peaks_label(pk, count, &kin, tol);
+        labelled = 1;
+    }
+    free(v->peaks);
+    v->peaks = pk;
+    v->npeaks = count;
+    v->labelled = labelled;
+    v->kin = kin;
+    v->tol = tol;
+    v->peaks_m = *sm;
+    v->peaks_of = v->spec_count;
+    str_copy(v->peaks_m.command, rq->command ? rq->command : "", sizeof v->peaks_m.command);
+    return GS_OK;
+}
+
+/* ---- stft and waterfall ---------------------------------------------------- */
+
+int view_stft_compute(gs_session *s, const stft_request *rq, stft_result *r, gs_err *e)
+{
+    analysis_setup o;
+    if (analysis_open(s, "stft", &rq->a, STFT_NFFT_DEFAULT, MAP_OVERLAP_DEFAULT, &o, e) != GS_OK ||
+        analysis_span("stft", &rq->a, &o, e) != GS_OK)
+        return GS_ERR;
+    tf_map m;
+    gs_err ae;
+    if (stft_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, o.span.from, &o.so, &m, &ae) != GS_OK)
+        return gs_fail(e, "stft: %s", ae.msg);
+    tf_map_free(&s->views.stft);
+    s->views.stft = m;
+    meta_fill(s, &s->views.stft_m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, &s->views.stft_m);
+    result_fill(&r->a, &o);
+    return GS_OK;
+}
+
+int view_waterfall_compute(gs_session *s, const waterfall_request *rq, waterfall_result *r, gs_err *e)
+{
+    analysis_setup o;
+    if (analysis_open(s, "waterfall", &rq->a, WATERFALL_NFFT_DEFAULT, 0, &o, e) != GS_OK)
+        return GS_ERR;
+    long slices = rq->slices.given ? rq->slices.v : WATERFALL_SLICES_DEFAULT;
+    int by_rpm = rq->axis.given && rq->axis.v == WATERFALL_RPM;
+    if (by_rpm && !o.sv.rpm)
+        return gs_fail(e, "waterfall: axis=rpm needs the speed of a run, and '%s' has none", o.sv.name);
+    if (analysis_span("waterfall", &rq->a, &o, e) != GS_OK)
+        return GS_ERR;
+    tf_map m;
+    gs_err ae;
+    if (waterfall_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, o.span.from,
+                          by_rpm ? o.sv.rpm + o.span.i0 : NULL, &o.so, (size_t)slices, &m, &ae) != GS_OK)
+        return gs_fail(e, "waterfall: %s", ae.msg);
+    tf_map_free(&s->views.wf);
+    s->views.wf = m;
+    s->views.wf_rpm = by_rpm;
+    meta_fill(s, &s->views.wf_m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, &s->views.wf_m);
+    result_fill(&r->a, &o);
+    return GS_OK;
+}
+
+/* ---- rpm and order maps ---------------------------------------------------- */
+
+int view_rpmmap_compute(gs_session *s, const rpmmap_request *rq, rpmmap_result *r, gs_err *e)
+{
+    analysis_setup o;
+    if (analysis_open(s, "rpmmap", &rq->a, RPMMAP_NFFT_DEFAULT, MAP_OVERLAP_DEFAULT, &o, e) != GS_OK)
+        return GS_ERR;
+    const double *rpm;
+    if (view_find_speed(s, "rpmmap", &o.sv, rq->rpm.given ? rq->rpm.v : NULL, &rpm, e) != GS_OK)
+        return GS_ERR;
+    if (rq->res.given) {
+        if (rq->a.nfft.given)
+            return gs_fail(e, "rpmmap: give res= or nfft=, not both");
+        if (!(rq->res.v > 0))
+            return gs_fail(e, "rpmmap: res must be positive, got %g Hz", rq->res.v);
+        o.so.nfft = even_round(o.sv.fs / rq->res.v);
+    }
+    rpmmap_mode mode = rq->mode.given ? (rpmmap_mode)rq->mode.v : RPMMAP_TIME;
+    if (analysis_span("rpmmap", &rq->a, &o, e) != GS_OK)
+        return GS_ERR;
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = o.span.i0; i < o.span.i1; i++) {
+        lo = rpm[i] < lo ? rpm[i] : lo;
+        hi = rpm[i] > hi ? rpm[i] : hi;
+    }
+    double binwidth = (hi - lo) / 50;
+    if (rq->binwidth.given) {
+        if (mode != RPMMAP_BINS)
+            return gs_fail(e, "rpmmap: binwidth= applies to mode=bins");
+        binwidth = rq->binwidth.v * 60 / (2 * 3.14159265358979323846);     /* rad/s to rpm */
+        if (!(binwidth > 0))
+            return gs_fail(e, "rpmmap: binwidth must be positive, got %g rpm", binwidth);
+    }
+    tf_map m;
+    gs_err ae;
+    if (rpmmap_compute(o.sv.x + o.span.i0, rpm + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, &o.so, mode,
+                       binwidth, &m, &ae) != GS_OK)
+        return gs_fail(e, "rpmmap: %s", ae.msg);
+    tf_map_free(&s->views.rpmmap);
+    s->views.rpmmap = m;
+    s->views.rpmmap_bins = mode == RPMMAP_BINS;
+    view_meta *vm = &s->views.rpmmap_m;
+    meta_fill(s, vm, &o, rq->a.command);
+    vm->rpm_lo = lo;
+    vm->rpm_hi = hi;
+    r->binwidth = binwidth;
+    result_fill(&r->a, &o);
+    return GS_OK;
+}
+
+/* The angle-domain signal of ordermap and orderspectrum, and the frame
+ * length of res= in the setup's nfft. */
+static int order_open(gs_session *s, const char *cmd, const order_request *rq, double res_default,
+                      double overlap_default, analysis_setup *o, order_signal *os, order_result *r,
+                      gs_err *e)
+{
+    if (analysis_open(s, cmd, &rq->a, 0, overlap_default, o, e) != GS_OK)
+        return GS_ERR;
+    if (rq->a.nfft.given)
+        return gs_fail(e, "%s: the frame length is set by res= (in orders), not nfft=", cmd);
+    if (o->sv.per_sample)
+        return gs_fail(e, "%s: order tracking needs a sampling rate, and '%s' has none", cmd, o->sv.name);
+    const double *rpm;
+    if (view_find_speed(s, cmd, &o->sv, rq->rpm.given ? rq->rpm.v : NULL, &rpm, e) != GS_OK)
+        return GS_ERR;
+    double res = rq->res.given ? rq->res.v : res_default;
+    if (analysis_span(cmd, &rq->a, o, e) != GS_OK)
+        return GS_ERR;
+    double hi = 0;
+    for (size_t i = o->span.i0; i < o->span.i1; i++)
+        hi = fmax(hi, rpm[i]);
+    /* by default the orders every speed of the span shows below fs/2 */
+    double orders = rq->orders.given ? rq->orders.v : hi > 0 ? floor(0.5 * o->sv.fs / (hi / 60)) : 0;
+    gs_err ae;
+    size_t n = o->span.i1 - o->span.i0;
+    if (order_resample(o->sv.x + o->span.i0, rpm + o->span.i0, n, o->sv.fs, orders, os, &ae) != GS_OK)
+        return gs_fail(e, "%s: %s", cmd, ae.msg);
+    o->so.nfft = even_round(os->spr / res);
+    if (o->so.nfft > os->n) {
+        double revs = os->revs;
+        order_signal_free(os);
+        return gs_fail(e, "%s: a resolution of %g orders needs frames of %.3g revolutions, and the "
+                       "span covers %.3g (raise res=)", cmd, res, 1 / res, revs);
+    }
+    result_fill(&r->a, o);
+    r->revs = os->revs;
+    r->spr = os->spr;
+    r->orders = orders;
+    return GS_OK;
+}
+
+int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e)
+{
+    analysis_setup o;
+    order_signal os;
+    if (order_open(s, "ordermap", rq, ORDERMAP_RES_DEFAULT, MAP_OVERLAP_DEFAULT, &o, &os, r, e) != GS_OK)
+        return GS_ERR;
+    tf_map m;
+    gs_err ae;
+    int rc = ordermap_compute(&os, &o.so, &m, &ae);
+    /* above orders= lies the decimation filter's transition: not shown */
+    size_t keep = m.ny;
+    while (rc == GS_OK && keep > 2 && m.y[keep - 1] > r->orders * (1 + 1e-9))
+        keep--;
+    if (rc == GS_OK && keep < m.ny) {
+        for (size_t i = 0; i < m.nx; i++)
+            memmove(m.v + i * keep, m.v + i * m.ny, keep * sizeof *m.v);
+        m.ny = keep;
+    }
+    order_signal_free(&os);
+    if (rc != GS_OK)
+        return gs_fail(e, "ordermap: %s", ae.msg);
+    tf_map_free(&s->views.ordermap);
+    s->views.ordermap = m;
+    meta_fill(s, &s->views.ordermap_m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, &s->views.ordermap_m);
+    return GS_OK;
+}
+
+int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e)
+{
+    analysis_setup o;
+    order_signal os;
+    if (order_open(s, "orderspectrum", rq, ORDERSPECTRUM_RES_DEFAULT, params_num(&s->params, P_OVERLAP), &o,
+                   &os, r, e) != GS_OK)
+        return GS_ERR;
+    spectrum sp;
+    gs_err ae;
+    int rc = spectrum_compute(os.x, os.n, os.spr, &o.so, &sp, &ae);
+    while (rc == GS_OK && sp.nbins > 3 && sp.freq[sp.nbins - 1] > r->orders * (1 + 1e-9))
+        sp.nbins--;     /* above orders= lies the decimation filter's transition */
+    order_signal_free(&os);
+    if (rc != GS_OK)
+        return gs_fail(e, "orderspectrum: %s", ae.msg);
+    spectrum_free(&s->views.orderspec);
+    s->views.orderspec = sp;
+    meta_fill(s, &s->views.orderspec_m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, &s->views.orderspec_m);
+    r->strongest = strongest_bin(&sp);
+    return GS_OK;
+}

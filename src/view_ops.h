@@ -1,0 +1,146 @@
+/* view_ops.h - the session layer's analysis views: the signal and span an
+ * analysis reads (views.c), and the operations that compute a view and
+ * keep it in the session (view_ops.c).
+ *
+ * Like every session operation these never print: each returns GS_OK or
+ * GS_ERR with a one-line message that names the command ("spectrum: ..."),
+ * stores the view and its view_meta in s->views only on success (a failed
+ * command leaves the last view in place), and fills a result with the
+ * numbers its summary line states that the view itself does not hold.
+ *
+ * A request holds options already read (optval.h); where `given` is 0 the
+ * default comes from the session's parameters or from the signal.  Values
+ * whose check needs the signal (ref= names its unit) are text. */
+#ifndef VIEW_OPS_H
+#define VIEW_OPS_H
+
+#include "optval.h"
+#include "session.h"
+
+/* ---- signals and spans (views.c) ----------------------------------------- */
+
+/* One signal an analysis reads: a run's or an imported one. */
+typedef struct signal_view {
+    const double *x, *rpm;      /* rpm: the run's rpm1, or NULL */
+    size_t n;
+    double fs;                  /* 1 when per_sample */
+    int per_sample;
+    double t0;
+    double rpm_const;           /* an imported signal's given speed, or 0 */
+    int from_run;
+    char name[32], unit[24];
+} signal_view;
+
+/* The signal called name, imported ones first. */
+int view_find_signal(const gs_session *s, const char *cmd, const char *name, signal_view *out, gs_err *e);
+
+/* The speed signal of a map: name (NULL: the run's rpm1), as long as sv. */
+int view_find_speed(const gs_session *s, const char *cmd, const signal_view *sv, const char *name,
+                    const double **rpm, gs_err *e);
+
+/* The samples [i0, i1) an analysis reads, and the times of the first and
+ * last of them. */
+typedef struct view_span {
+    size_t i0, i1;
+    double from, to;
+} view_span;
+
+/* from..to (each given or not; s), by default the whole signal. */
+int view_pick_span(const signal_view *sv, const char *cmd, const opt_num *from, const opt_num *to,
+                   view_span *out, gs_err *e);
+
+/* The speed over the span into m (rpm_lo, rpm_hi, rpm_mean). */
+void view_speed_over(const signal_view *sv, const view_span *sp, view_meta *m);
+
+/* ---- the analysis operations (view_ops.c) -------------------------------- */
+
+/* Defaults that are not parameters; the option tables show them as text. */
+#define PEAKS_N_DEFAULT 10
+#define STFT_NFFT_DEFAULT 1024
+#define WATERFALL_NFFT_DEFAULT 4096
+#define WATERFALL_SLICES_DEFAULT 20
+#define RPMMAP_NFFT_DEFAULT 1024
+#define MAP_OVERLAP_DEFAULT 0.75
+#define ORDERMAP_RES_DEFAULT 0.5
+#define ORDERSPECTRUM_RES_DEFAULT 0.1
+#define GS_STR(x) GS_STR_(x)
+#define GS_STR_(x) #x
+
+/* What every analysis reads besides its own options. */
+typedef struct analysis_request {
+    opt_text signal;            /* default: the signal parameter */
+    opt_num window, scale, detrend, db;     /* as the parameters of those names read */
+    opt_int nfft;               /* default: the nfft parameter, or the command's */
+    opt_num overlap;            /* default: the overlap parameter, or the command's */
+    opt_text ref;               /* a positive number in the signal's unit (default 1) */
+    opt_num from, to;           /* s */
+    const char *command;        /* the command line, kept in the view's meta */
+} analysis_request;
+
+/* What every analysis used besides what its view holds. */
+typedef struct analysis_result {
+    size_t samples;             /* in the span */
+    double fs;                  /* the signal's (1 when per_sample) */
+    spectrum_opts so;           /* the options, defaults resolved */
+} analysis_result;
+
+typedef struct spectrum_request { analysis_request a; } spectrum_request;
+typedef struct spectrum_result {
+    analysis_result a;
+    size_t strongest;           /* the bin of the largest value above DC */
+} spectrum_result;
+int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_result *r, gs_err *e);
+
+typedef struct peaks_request {
+    opt_int n;                  /* how many, strongest first */
+    opt_text min_db;            /* a level in dB re the spectrum's ref */
+    const char *command;
+} peaks_request;
+typedef struct peaks_result {
+    char note[256];             /* why the peaks are unlabelled, when they are */
+} peaks_result;
+int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, gs_err *e);
+
+typedef struct stft_request { analysis_request a; } stft_request;
+typedef struct stft_result { analysis_result a; } stft_result;
+int view_stft_compute(gs_session *s, const stft_request *rq, stft_result *r, gs_err *e);
+
+enum { WATERFALL_TIME, WATERFALL_RPM };
+typedef struct waterfall_request {
+    analysis_request a;
+    opt_int slices;
+    opt_int axis;               /* WATERFALL_TIME or WATERFALL_RPM */
+} waterfall_request;
+typedef struct waterfall_result { analysis_result a; } waterfall_result;
+int view_waterfall_compute(gs_session *s, const waterfall_request *rq, waterfall_result *r, gs_err *e);
+
+typedef struct rpmmap_request {
+    analysis_request a;
+    opt_text rpm;               /* the speed signal (default rpm1) */
+    opt_num res;                /* Hz: sets nfft */
+    opt_int mode;               /* an rpmmap_mode */
+    opt_num binwidth;           /* rad/s (default a fiftieth of the speed range) */
+} rpmmap_request;
+typedef struct rpmmap_result {
+    analysis_result a;
+    double binwidth;            /* rpm */
+} rpmmap_result;
+int view_rpmmap_compute(gs_session *s, const rpmmap_request *rq, rpmmap_result *r, gs_err *e);
+
+typedef struct order_request {
+    analysis_request a;
+    opt_text rpm;               /* the speed signal (default rpm1) */
+    opt_num res;                /* orders: frames of 1/res revolutions */
+    opt_num orders;             /* the highest order kept (default: all every speed shows) */
+} order_request;
+typedef struct order_result {
+    analysis_result a;
+    double revs;                /* revolutions in the span */
+    double spr;                 /* samples per revolution after resampling */
+    double orders;              /* the highest order kept */
+    size_t strongest;           /* orderspectrum: the bin of the largest value above DC */
+} order_result;
+int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
+int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
+
+#endif
