@@ -52,9 +52,12 @@ typedef struct command_def {
     const char *details;    /* paragraphs for `help CMD` and the man page */
     completion_kind complete;
     int no_args;            /* refuse any argument: "NAME takes no arguments" */
-    const char *const *choices;  /* the first word's choices (plot's kinds, export's
-                                    families): completion reads them, NULL-terminated */
+    /* the first word's i-th choice (plot's kinds, export's families), NULL
+     * past the last: completion reads them */
+    const char *(*choice)(int i);
     const opt_def *opts;    /* its key=value options: parsing, help, completion, man page */
+    /* the options after a choice, when they depend on it (export's families) */
+    const opt_def *(*choice_opts)(const char *choice);
 } command_def;
 
 extern const command_def *const command_table[];   /* NULL-terminated */
@@ -66,6 +69,11 @@ const char *command_suggest(const char *name);
 int cmd_fail(gs_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Fail with a message a module left in e. */
 int cmd_fail_err(gs_ctx *ctx, const gs_err *e);
+
+/* export WHAT's options into *request (opts_parse), with file= required:
+ * `file` is the request's file= field. */
+int export_parse(gs_ctx *ctx, const char *what, const opt_def *opts, int argc, lex_word *argv,
+                 void *request, const opt_text *file);
 
 /* export's options: cmd_options, with file= required. */
 int export_options(gs_ctx *ctx, const char *what, int argc, lex_word *argv,

@@ -8,6 +8,7 @@
 #include "csv.h"
 #include "strutil.h"
 #include "view_ops.h"
+#include "viewtable.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -219,7 +220,7 @@ const command_def cmd_spectrum = {
     "plot spectrum use the result.  docs/analysis.md has the formulas.",
     COMPLETE_NONE, 0,
     NULL,
-    spectrum_options,
+    spectrum_options, NULL,
 };
 
 /* ---- peaks ---------------------------------------------------------------------- */
@@ -275,7 +276,7 @@ const command_def cmd_peaks = {
     "with a note that says why.",
     COMPLETE_NONE, 0,
     NULL,
-    peaks_options,
+    peaks_options, NULL,
 };
 
 /* ---- stft and waterfall --------------------------------------------------------------- */
@@ -320,7 +321,7 @@ const command_def cmd_stft = {
     "matrix is kept for plot stft and export stft.",
     COMPLETE_NONE, 0,
     NULL,
-    stft_options,
+    stft_options, NULL,
 };
 
 static int do_waterfall(gs_ctx *ctx, int argc, lex_word *argv)
@@ -358,7 +359,7 @@ const command_def cmd_waterfall = {
     "3D waterfall FFT: plot waterfall draws it, export waterfall writes it.",
     COMPLETE_NONE, 0,
     NULL,
-    waterfall_options,
+    waterfall_options, NULL,
 };
 
 /* ---- rpm and order maps ---------------------------------------------------------------- */
@@ -407,7 +408,7 @@ const command_def cmd_rpmmap = {
     "speed varies by less than 2 % is refused: the map needs a run-up.",
     COMPLETE_NONE, 0,
     NULL,
-    rpmmap_options,
+    rpmmap_options, NULL,
 };
 
 static int do_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
@@ -450,7 +451,7 @@ const command_def cmd_ordermap = {
     "are transformed as by stft and placed at the speed at their centre.",
     COMPLETE_NONE, 0,
     NULL,
-    ordermap_options,
+    ordermap_options, NULL,
 };
 
 static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
@@ -490,7 +491,7 @@ const command_def cmd_orderspectrum = {
     "z1 = 30, whatever the speed did.",
     COMPLETE_NONE, 0,
     NULL,
-    orderspectrum_options,
+    orderspectrum_options, NULL,
 };
 
 /* ---- exports ----------------------------------------------------------------------------- */
@@ -505,14 +506,18 @@ static const char *value_name(spectrum_scale s, int db)
     return db ? "level" : s == SCALE_PEAK ? "amplitude" : scale_names[s];
 }
 
+const opt_def export_file_options[] = {
+    OPT_TEXT_(export_file_request, file, "file", NULL, "required", "the CSV file to write"),
+    OPT_END,
+};
+
 /* The start of every view export: file= (nothing else), the view there,
  * the provenance lines; *path is the file to commit to. */
 static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int argc, lex_word *argv,
                       csv_doc *d, const char **path)
 {
-    static const char *const keys[] = {"file", NULL};
-    const char *val[1];
-    if (export_options(ctx, what, argc, argv, keys, val) != GS_OK)
+    export_file_request rq = {0};
+    if (export_parse(ctx, what, export_file_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
     if (!m->valid)
@@ -521,7 +526,7 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
     if (!view_current(s, m))
         return cmd_fail(ctx, "export %s: the %s is of earlier signals than the present ones; compute it "
                         "again (%s)", what, what, what);
-    *path = val[0];
+    *path = rq.file.v;
     char command[1024], head[64];
     snprintf(head, sizeof head, "export %s", what);
     csv_command_line(command, sizeof command, head, argc, argv);

@@ -1,5 +1,5 @@
 /* cmd_export.c - export: one command, a family of CSV writers. */
-#include "cmd.h"
+#include "viewtable.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -16,42 +16,40 @@ int export_options(gs_ctx *ctx, const char *what, int argc, lex_word *argv,
     return GS_OK;
 }
 
-static const struct {
-    const char *what;
-    int (*run)(gs_ctx *, int, lex_word *);
-} exporters[] = {
-    {"stiffness", export_stiffness},
-    {"signals", export_signals},
-    {"campbell", export_campbell},
-    {"spectrum", export_spectrum},
-    {"peaks", export_peaks},
-    {"stft", export_stft},
-    {"waterfall", export_waterfall},
-    {"rpmmap", export_rpmmap},
-    {"ordermap", export_ordermap},
-    {"orderspectrum", export_orderspectrum},
-};
-
-static const char *const export_whats[] = {
-    "stiffness", "signals", "campbell", "spectrum", "peaks", "stft", "waterfall", "rpmmap", "ordermap",
-    "orderspectrum", NULL,
-};
+int export_parse(gs_ctx *ctx, const char *what, const opt_def *opts, int argc, lex_word *argv,
+                 void *request, const opt_text *file)
+{
+    char cmd[64];
+    snprintf(cmd, sizeof cmd, "export %s", what);
+    if (opts_parse(cmd, opts, argc, argv, request, &ctx->err) != GS_OK)
+        return GS_ERR;
+    if (!file->given || !file->v[0])
+        return cmd_fail(ctx, "%s needs file=PATH", cmd);
+    return GS_OK;
+}
 
 static int do_export(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    const size_t n = sizeof exporters / sizeof exporters[0];
-    if (argc >= 1)
-        for (size_t i = 0; i < n; i++)
-            if (!strcmp(argv[0].text, exporters[i].what))
-                return exporters[i].run(ctx, argc - 1, argv + 1);
-    char list[256] = "";
-    for (size_t i = 0; i < n; i++) {
-        strcat(list, i ? ", " : "");
-        strcat(list, exporters[i].what);
-    }
+    const view_kind *k = argc >= 1 ? view_kind_find(argv[0].text) : NULL;
+    if (k && k->export)
+        return k->export(ctx, argc - 1, argv + 1);
+    char list[256];
+    view_kinds_list(export_kind_at, ", ", list, sizeof list);
     if (argc < 1)
         return cmd_fail(ctx, "export needs WHAT (can export: %s)", list);
     return cmd_fail(ctx, "export: cannot export '%s' (can export: %s)", argv[0].text, list);
+}
+
+static const char *export_choice(int i)
+{
+    const view_kind *k = export_kind_at(i);
+    return k ? k->name : NULL;
+}
+
+static const opt_def *export_choice_opts(const char *what)
+{
+    const view_kind *k = view_kind_find(what);
+    return k && k->export ? k->export_opts : NULL;
 }
 
 const command_def cmd_export = {
@@ -81,5 +79,5 @@ const command_def cmd_export = {
     "overwrite is on).",
     COMPLETE_FILE,
     0,
-    export_whats, NULL,
+    export_choice, NULL, export_choice_opts,
 };

@@ -1,6 +1,7 @@
 /* cmd_misc.c - help, status, quit. */
 #include "cmd.h"
 #include "strutil.h"
+#include "viewtable.h"
 
 #include <string.h>
 
@@ -44,7 +45,7 @@ const command_def cmd_help = {
     "its value, meaning, unit, range, default and source.",
     COMPLETE_COMMAND,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
@@ -97,17 +98,12 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
     if (s->imported.ncols)
         fprintf(ctx->out, "imported  %zu signals of %zu samples from %s\n", s->imported.ncols,
                 s->imported.n, s->imported.path);
-    const analysis_views *v = &s->views;
-    const struct { const char *what; const view_meta *m; } views[] = {
-        {"spectrum", &v->spec_m}, {"peaks", &v->peaks_m}, {"stft", &v->stft_m},
-        {"waterfall", &v->wf_m}, {"rpmmap", &v->rpmmap_m}, {"ordermap", &v->ordermap_m},
-        {"orderspectrum", &v->orderspec_m},
-    };
-    for (size_t i = 0; i < sizeof views / sizeof views[0]; i++)
-        if (views[i].m->valid)
-            fprintf(ctx->out, "%-9s %s of %s over %.6g .. %.6g%s\n", views[i].what, views[i].m->command,
-                    views[i].m->signal, views[i].m->from, views[i].m->to,
-                     view_current(s, views[i].m) ? "" : " (of earlier signals: recompute it)");
+    for (int i = 0; view_at(i); i++) {
+        char line[1024];
+        view_describe(s, view_at(i), line, sizeof line);
+        if (line[0])
+            fprintf(ctx->out, "%s\n", line);
+    }
     return GS_OK;
 }
 
@@ -119,7 +115,7 @@ const command_def cmd_status = {
     "computed result.",
     COMPLETE_NONE,
     1,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_quit(gs_ctx *ctx, int argc, lex_word *argv)
@@ -143,5 +139,5 @@ const command_def cmd_quit = {
     "unsaved changes is pointed out once, and a second quit leaves.",
     COMPLETE_NONE,
     1,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };

@@ -96,7 +96,7 @@ const command_def cmd_show = {
     "prints its value, meaning, range, default and source.",
     COMPLETE_SHOW,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_set(gs_ctx *ctx, int argc, lex_word *argv)
@@ -123,7 +123,7 @@ const command_def cmd_set = {
     "command is applied.",
     COMPLETE_SET,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_reset(gs_ctx *ctx, int argc, lex_word *argv)
@@ -150,5 +150,5 @@ const command_def cmd_reset = {
     "the defaults of the paper session; without arguments, all of them.",
     COMPLETE_SHOW,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };

@@ -11,7 +11,7 @@
  * picture can show (min/max per pixel column for signals, the maximum per
  * column for spectra), which keeps every peak and every extreme. */
 #define _POSIX_C_SOURCE 200809L
-#include "cmd.h"
+#include "viewtable.h"
 #include "gnuplot.h"
 #include "strutil.h"
 
@@ -28,9 +28,32 @@
 #define PLOT_TIMEOUT 20.0       /* s: the longest a picture may take gnuplot
                                    (GEARSCOPE_PLOT_TIMEOUT overrides) */
 
+/* plot's options: the same for every kind; signals= orders= ecc= rpm=
+ * each belong to one (view_kind.plot_option). */
+typedef struct plot_request {
+    opt_text file, from, to;
+    opt_num db;
+    opt_text size, signals, orders, ecc, rpm;
+} plot_request;
+
+static const opt_def plot_options[] = {
+    OPT_TEXT_(plot_request, file, "file", NULL, "<outdir>/<session>-<kind>.png", "the PNG to write"),
+    OPT_TEXT_(plot_request, from, "from", NULL, "the whole axis", "the axis from (s, Hz or rpm by kind)"),
+    OPT_TEXT_(plot_request, to, "to", NULL, "the whole axis", "the axis to"),
+    OPT_PARAM_(plot_request, db, "db", P_DB, NULL, "the view's (colour maps: on)", "levels in dB"),
+    OPT_TEXT_(plot_request, size, "size", "1200x800", NULL, "WxH in pixels"),
+    OPT_TEXT_(plot_request, signals, "signals", NULL, "the signal parameter", "plot time: the signals, stacked"),
+    OPT_TEXT_(plot_request, orders, "orders", NULL, "fm1, 2fm1 and fm2", "plot rpmmap: order lines, or none"),
+    OPT_TEXT_(plot_request, ecc, "ecc", "0,50,100um", NULL, "plot stiffness: the eccentricities"),
+    OPT_TEXT_(plot_request, rpm, "rpm", NULL, "0 to 1.5 x speed", "plot campbell: the speeds LO:HI"),
+    OPT_END,
+};
+
 typedef struct plot_job {
     gs_ctx *ctx;
     const char *kind;
+    const plot_request *rq;
+    const view_meta *m;         /* the view plotted, or NULL */
     char path[1024];            /* the target */
     char tmp[1100];             /* rendered here, then renamed */
     int width, height;
@@ -84,25 +107,20 @@ static int png_signature(const char *path)
 /* The target path, the output directory made if needed, the file checked,
  * gnuplot started with the terminal set.  range_kind says what from= and
  * to= mean for this kind (Q_NONE: not taken). */
-static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const char *file, const char *size,
-                      const char *db, const char *from, const char *to, quantity_kind range_kind)
+static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const plot_request *rq,
+                      quantity_kind range_kind)
 {
     memset(j, 0, sizeof *j);
     j->ctx = ctx;
     j->kind = kind;
-    j->width = 1200;
-    j->height = 800;
+    j->rq = rq;
     j->from = j->to = NAN;
     gs_session *s = ctx->session;
-    if (size && parse_size(j, size) != GS_OK)
+    if (parse_size(j, rq->size.v) != GS_OK)
         return GS_ERR;
-    if (db) {
-        param_value v;
-        if (param_parse(P_DB, db, &v, &j->e) != GS_OK)
-            return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
-        j->db = (int)v.num;
-        j->db_given = 1;
-    }
+    j->db = (int)rq->db.v;
+    j->db_given = rq->db.given;
+    const char *from = rq->from.v, *to = rq->to.v, *file = rq->file.v;
     if ((from || to) && range_kind == Q_NONE)
         return cmd_fail(ctx, "plot %s: takes no from= or to=", kind);
     static const char *const unit_of[Q_KIND_COUNT] = {[Q_TIME] = "s", [Q_FREQ] = "Hz", [Q_SPEED] = "rpm"};
@@ -294,9 +312,12 @@ static int set_yrange_of(plot_job *j, const double *xy, size_t k)
 
 /* ---- time -------------------------------------------------------------------- */
 
-static int plot_time(plot_job *j, const char *signals)
+int plot_kind_time(plot_job *j)
 {
     gs_session *s = j->ctx->session;
+    const char *signals = j->rq->signals.v;
+    if (!s->signals.n && !s->imported.ncols)
+        return jfail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
     const signal_set *sg = &s->signals;
     const imported_set *im = &s->imported;
     char list[512];
@@ -617,7 +638,7 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
 
 /* ---- waterfall ------------------------------------------------------------------------ */
 
-static int plot_waterfall(plot_job *j)
+int plot_kind_waterfall(plot_job *j)
 {
     gs_session *s = j->ctx->session;
     const analysis_views *v = &s->views;
@@ -674,11 +695,11 @@ static int plot_waterfall(plot_job *j)
 
 /* ---- stiffness and campbell ----------------------------------------------------------------- */
 
-static int plot_stiffness(plot_job *j, const char *ecc_list)
+int plot_kind_stiffness(plot_job *j)
 {
     gs_session *s = j->ctx->session;
     stiffness_curves c;
-    if (stiffness_curves_get(j->ctx, "plot stiffness", ecc_list ? ecc_list : "0,50,100um", &c) != GS_OK)
+    if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
         return jfail(j, "%s", j->ctx->err.msg);
     char title[512];
     snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
@@ -720,11 +741,11 @@ static int plot_stiffness(plot_job *j, const char *ecc_list)
     return rc;
 }
 
-static int plot_campbell(plot_job *j, const char *rpm_range)
+int plot_kind_campbell(plot_job *j)
 {
     gs_session *s = j->ctx->session;
     campbell_table c;
-    if (campbell_get(j->ctx, "plot campbell", rpm_range, &c) != GS_OK)
+    if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
         return jfail(j, "%s", j->ctx->err.msg);
     char title[512];
     snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
@@ -783,113 +804,119 @@ static int plot_campbell(plot_job *j, const char *rpm_range)
     return rc;
 }
 
-/* ---- the command ------------------------------------------------------------------------------ */
+/* ---- the views' pictures ------------------------------------------------------------------ */
 
-static const char *const kinds[] = {"time", "spectrum", "stft", "waterfall", "rpmmap", "ordermap",
-                                    "orderspectrum", "stiffness", "campbell", NULL};
-
-static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
+int plot_kind_spectrum(plot_job *j)
 {
-    if (argc < 1 || argv[0].eq > 0) {
-        return cmd_fail(ctx, "plot needs KIND (time, spectrum, stft, waterfall, rpmmap, ordermap, "
-                        "orderspectrum, stiffness or campbell)");
-    }
-    const char *kind = argv[0].text;
-    int k;
-    for (k = 0; kinds[k] && strcmp(kinds[k], kind); k++)
-        ;
-    if (!kinds[k])
-        return cmd_fail(ctx, "plot: unknown kind '%s' (time, spectrum, stft, waterfall, rpmmap, ordermap, "
-                        "orderspectrum, stiffness or campbell)", kind);
-    static const char *const keys[] = {"file", "from", "to", "db", "size", "signals", "orders", "ecc", "rpm",
-                                       NULL};
-    const char *val[9];
-    char cmdname[32];
-    snprintf(cmdname, sizeof cmdname, "plot %s", kind);
-    if (cmd_options(ctx, cmdname, argc - 1, argv + 1, keys, val) != GS_OK)
-        return GS_ERR;
-    /* options that belong to other kinds */
-    static const char *const own[9] = {NULL, NULL, NULL, NULL, NULL, "time", "rpmmap", "stiffness", "campbell"};
-    for (int i = 5; i < 9; i++)
-        if (val[i] && strcmp(kind, own[i]))
-            return cmd_fail(ctx, "plot %s: %s= applies to plot %s", kind, keys[i], own[i]);
-    const analysis_views *v = &ctx->session->views;
-    quantity_kind range = Q_NONE;
-    const view_meta *m = NULL;
-    const char *needs = NULL;
-    switch (k) {
-    case 0: range = Q_TIME; break;
-    case 1: range = Q_FREQ; m = &v->spec_m; needs = "spectrum"; break;
-    case 2: range = Q_TIME; m = &v->stft_m; needs = "stft"; break;
-    case 3: range = Q_FREQ; m = &v->wf_m; needs = "waterfall"; break;
-    case 4: range = Q_SPEED; m = &v->rpmmap_m; needs = "rpmmap"; break;
-    case 5: range = Q_SPEED; m = &v->ordermap_m; needs = "ordermap"; break;
-    case 6: range = Q_NONE; m = &v->orderspec_m; needs = "orderspectrum"; break;
-    default: break;
-    }
-    if (m && !m->valid)
-        return cmd_fail(ctx, "plot %s: nothing to plot yet (%s first)", kind, needs);
-    /* its title would name the present run's parameters: refuse */
-    if (m && !view_current(ctx->session, m))
-        return cmd_fail(ctx, "plot %s: the %s is of earlier signals than the present ones; compute it again "
-                        "(%s)", kind, needs, needs);
-    if (k == 0 && !ctx->session->signals.n && !ctx->session->imported.ncols)
-        return cmd_fail(ctx, "plot time: no signals yet: run the model (run) or import a file (import)");
-    /* the order lines of an rpm map */
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), 1);
+}
+
+int plot_kind_orderspectrum(plot_job *j)
+{
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order", 0);
+}
+
+int plot_kind_stft(plot_job *j)
+{
+    const analysis_views *v = &j->ctx->session->views;
+    char xl[32], yl[32];
+    snprintf(xl, sizeof xl, "time [%s]", time_unit(j->m));
+    snprintf(yl, sizeof yl, "frequency [%s]", freq_unit(j->m));
+    return plot_map(j, j->m, &v->stft, "STFT", xl, yl, freq_unit(j->m), NULL, 0, NULL);
+}
+
+int plot_kind_rpmmap(plot_job *j)
+{
+    const gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    const view_meta *m = j->m;
+    const char *list_text = j->rq->orders.v;
+    /* the order lines: the meshes of the run's teeth, or orders=LIST */
     double orders[8];
     const char *order_names[8];
     char order_text[8][24];
     int norders = 0;
-    if (k == 4) {
-        const gs_params *p = m->from_run ? &ctx->session->run_params : &ctx->session->params;
-        if (!val[6]) {
-            int z1 = params_int(p, P_Z1), z2 = params_int(p, P_Z2), z3 = params_int(p, P_Z3);
-            orders[0] = z1;
-            order_names[0] = "fm1";
-            orders[1] = 2.0 * z1;
-            order_names[1] = "2fm1";
-            orders[2] = (double)z3 * z1 / z2;
-            order_names[2] = "fm2";
-            norders = m->from_run ? 3 : 0;
-        } else if (strcmp(val[6], "none")) {
-            char list[256];
-            str_copy(list, val[6], sizeof list);
-            for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-                char *end;
-                double o = strtod(tok, &end);
-                if (*end || !(o > 0) || norders == 8)
-                    return cmd_fail(ctx, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'",
-                                    val[6]);
-                snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
-                order_names[norders] = order_text[norders];
-                orders[norders++] = o;
-            }
+    if (!list_text) {
+        const gs_params *p = m->from_run ? &s->run_params : &s->params;
+        int z1 = params_int(p, P_Z1), z2 = params_int(p, P_Z2), z3 = params_int(p, P_Z3);
+        orders[0] = z1;
+        order_names[0] = "fm1";
+        orders[1] = 2.0 * z1;
+        order_names[1] = "2fm1";
+        orders[2] = (double)z3 * z1 / z2;
+        order_names[2] = "fm2";
+        norders = m->from_run ? 3 : 0;
+    } else if (strcmp(list_text, "none")) {
+        char list[256];
+        str_copy(list, list_text, sizeof list);
+        for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            char *end;
+            double o = strtod(tok, &end);
+            if (*end || !(o > 0) || norders == 8)
+                return jfail(j, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'", list_text);
+            snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
+            order_names[norders] = order_text[norders];
+            orders[norders++] = o;
         }
     }
-    plot_job j;
-    if (plot_begin(&j, ctx, kind, val[0], val[4], val[3], val[1], val[2], range) != GS_OK)
+    return plot_map(j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
+                    "frequency [Hz]", "Hz", orders, norders, order_names);
+}
+
+int plot_kind_ordermap(plot_job *j)
+{
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
+                    "order", NULL, 0, NULL);
+}
+
+/* ---- the command ------------------------------------------------------------------------------ */
+
+static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    char kinds[256];
+    view_kinds_list(plot_kind_at, " or ", kinds, sizeof kinds);
+    if (argc < 1 || argv[0].eq > 0)
+        return cmd_fail(ctx, "plot needs KIND (%s)", kinds);
+    const char *name = argv[0].text;
+    const view_kind *k = view_kind_find(name);
+    if (!k || !k->plot)
+        return cmd_fail(ctx, "plot: unknown kind '%s' (%s)", name, kinds);
+    plot_request rq;
+    char cmdname[32];
+    snprintf(cmdname, sizeof cmdname, "plot %s", k->name);
+    if (opts_parse(cmdname, plot_options, argc - 1, argv + 1, &rq, &ctx->err) != GS_OK)
         return GS_ERR;
-    int rc;
-    switch (k) {
-    case 0: rc = plot_time(&j, val[5]); break;
-    case 1: rc = plot_spectrum_like(&j, m, &v->spec, "spectrum", "frequency", freq_unit(m), 1); break;
-    case 2: {
-        char xl[32], yl[32];
-        snprintf(xl, sizeof xl, "time [%s]", time_unit(m));
-        snprintf(yl, sizeof yl, "frequency [%s]", freq_unit(m));
-        rc = plot_map(&j, m, &v->stft, "STFT", xl, yl, freq_unit(m), NULL, 0, NULL);
-        break;
+    /* options that belong to other kinds */
+    for (const opt_def *o = plot_options; o->name; o++) {
+        const view_kind *owner;
+        for (int i = 0; (owner = plot_kind_at(i)); i++)
+            if (owner->plot_option && !strcmp(owner->plot_option, o->name))
+                break;
+        if (owner && owner != k && opts_given(o, &rq))
+            return cmd_fail(ctx, "plot %s: %s= applies to plot %s", k->name, o->name, owner->name);
     }
-    case 3: rc = plot_waterfall(&j); break;
-    case 4: rc = plot_map(&j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
-                          "frequency [Hz]", "Hz", orders, norders, order_names); break;
-    case 5: rc = plot_map(&j, m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
-                          "order", NULL, 0, NULL); break;
-    case 6: rc = plot_spectrum_like(&j, m, &v->orderspec, "order spectrum", "order", "order", 0); break;
-    case 7: rc = plot_stiffness(&j, val[7]); break;
-    default: rc = plot_campbell(&j, val[8]); break;
-    }
-    return plot_end(&j, rc);
+    const view_meta *m = k->meta ? k->meta(&ctx->session->views) : NULL;
+    const char *needs = k->computed_by ? k->computed_by->name : k->name;
+    if (m && !m->valid)
+        return cmd_fail(ctx, "plot %s: nothing to plot yet (%s first)", k->name, needs);
+    /* its title would name the present run's parameters: refuse */
+    if (m && !view_current(ctx->session, m))
+        return cmd_fail(ctx, "plot %s: the %s is of earlier signals than the present ones; compute it again "
+                        "(%s)", k->name, needs, needs);
+    plot_job j;
+    if (plot_begin(&j, ctx, k->name, &rq, k->plot_range) != GS_OK)
+        return GS_ERR;
+    j.m = m;
+    return plot_end(&j, k->plot(&j));
+}
+
+static const char *plot_choice(int i)
+{
+    const view_kind *k = plot_kind_at(i);
+    return k ? k->name : NULL;
 }
 
 const command_def cmd_plot = {
@@ -914,5 +941,5 @@ const command_def cmd_plot = {
     "that is not a PNG is not (unless overwrite is on).  gnuplot is run as a\n"
     "child process (GEARSCOPE_GNUPLOT names another program); its errors come\n"
     "back as 'plot: gnuplot said: ...'.",
-    COMPLETE_FILE, 0, kinds, NULL,
+    COMPLETE_FILE, 0, plot_choice, plot_options, NULL,
 };

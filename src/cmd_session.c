@@ -27,7 +27,7 @@ const command_def cmd_load = {
     "name, which names its plots.",
     COMPLETE_FILE,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_save(gs_ctx *ctx, int argc, lex_word *argv)
@@ -53,7 +53,7 @@ const command_def cmd_save = {
     "overwrite is on).  The session takes the file's base name.",
     COMPLETE_FILE,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_source(gs_ctx *ctx, int argc, lex_word *argv)
@@ -80,5 +80,5 @@ const command_def cmd_source = {
     "the file, unless onerror is continue.",
     COMPLETE_FILE,
     0,
-    NULL, NULL,
+    NULL, NULL, NULL,
 };

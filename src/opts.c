@@ -14,6 +14,11 @@ const opt_def *opts_find(const opt_def *opts, const char *name)
     return NULL;
 }
 
+int opts_given(const opt_def *o, const void *request)
+{
+    return *(const int *)((const char *)request + o->offset);
+}
+
 void opts_names(const opt_def *opts, char *buf, size_t n)
 {
     size_t used = 0;

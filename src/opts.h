@@ -72,6 +72,9 @@ typedef struct opt_def {
 int opts_parse(const char *cmd, const opt_def *opts, int argc, lex_word *argv, void *request,
                gs_err *e);
 
+/* Was option o given in the request opts_parse filled? */
+int opts_given(const opt_def *o, const void *request);
+
 /* The option called `name`, or NULL. */
 const opt_def *opts_find(const opt_def *opts, const char *name);
 

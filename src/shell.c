@@ -31,6 +31,19 @@ static void add_candidate(const char *s)
         candidates[ncandidates++] = s;
 }
 
+/* The options' "name=" that start with text; how many. */
+static int add_options(const opt_def *opts, const char *text)
+{
+    static char names[64][40];
+    int n = 0;
+    for (const opt_def *o = opts; o->name && n < 64; o++) {
+        snprintf(names[n], sizeof names[n], "%s=", o->name);
+        if (strncmp(names[n], text, strlen(text)) == 0)
+            add_candidate(names[n++]);
+    }
+    return n;
+}
+
 static char *candidate_generator(const char *text, int state)
 {
     static int next;
@@ -112,9 +125,17 @@ static char **complete(const char *text, int start, int end)
     const command_def *c = command_find(words[0]);
     if (!c)
         return NULL;
-    if (nw == 1 && c->choices) {
-        for (const char *const *w = c->choices; *w; w++)
-            add_candidate(*w);
+    if (nw == 1 && c->choice) {
+        for (int i = 0; c->choice(i); i++)
+            add_candidate(c->choice(i));
+        return rl_completion_matches(text, candidate_generator);
+    }
+    /* a key= option name, from the command's table (after a choice, that
+     * choice's); nothing fits: what the command completes otherwise */
+    const opt_def *opts = c->choice_opts && nw >= 2 ? c->choice_opts(words[1]) : c->opts;
+    int after_eq = start > 0 && rl_line_buffer[start - 1] == '=';
+    if (opts && !after_eq && add_options(opts, text)) {
+        rl_completion_append_character = '\0';     /* the value follows the '=' */
         return rl_completion_matches(text, candidate_generator);
     }
     switch (c->complete) {

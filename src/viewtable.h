@@ -1,0 +1,58 @@
+/* viewtable.h - the one table of what can be exported and plotted: the
+ * analysis views and the model's data (signals, stiffness, Campbell).
+ *
+ * export, plot, status and the completion iterate over it, so adding a
+ * view kind is one descriptor here (and its compute, export and plot
+ * functions where they belong).  It names functions of several layers (the
+ * session's views, the commands' exports, the gnuplot pictures), so it is
+ * part of the command layer; the session layer never reads it. */
+#ifndef VIEWTABLE_H
+#define VIEWTABLE_H
+
+#include "cmd.h"
+
+typedef struct plot_job plot_job;   /* cmd_plot.c: one picture being drawn */
+
+typedef struct view_kind {
+    const char *name;                   /* the export family and plot kind */
+    /* the view's meta in the session; NULL: the model's data, not a view */
+    const view_meta *(*meta)(const analysis_views *v);
+    const command_def *computed_by;     /* views: the command that computes it */
+    int (*export)(gs_ctx *ctx, int argc, lex_word *argv);   /* NULL: not exported */
+    const opt_def *export_opts;         /* the options after `export NAME` */
+    int (*plot)(plot_job *j);           /* NULL: not plotted */
+    quantity_kind plot_range;           /* what plot's from= to= are in (Q_NONE: not taken) */
+    const char *plot_option;            /* the one plot option only this kind takes, or NULL */
+} view_kind;
+
+const view_kind *view_kind_find(const char *name);
+
+/* The i-th kind export writes (the model's data, then the views), or the
+ * i-th kind plot draws (the table's order); NULL past the last. */
+const view_kind *export_kind_at(int i);
+const view_kind *plot_kind_at(int i);
+/* The i-th analysis view (status lists them), NULL past the last. */
+const view_kind *view_at(int i);
+
+/* "a, b, c" or "a, b or c": the names of the kinds `at` lists. */
+void view_kinds_list(const view_kind *(*at)(int), const char *last_sep, char *buf, size_t n);
+
+/* status's line of a computed view, without its newline ("" when none). */
+void view_describe(const gs_session *s, const view_kind *k, char *buf, size_t n);
+
+/* export's file=PATH request and the view exports' options (cmd_analysis.c). */
+typedef struct export_file_request { opt_text file; } export_file_request;
+extern const opt_def export_file_options[];
+
+/* Each kind's picture (cmd_plot.c). */
+int plot_kind_time(plot_job *j);
+int plot_kind_spectrum(plot_job *j);
+int plot_kind_stft(plot_job *j);
+int plot_kind_waterfall(plot_job *j);
+int plot_kind_rpmmap(plot_job *j);
+int plot_kind_ordermap(plot_job *j);
+int plot_kind_orderspectrum(plot_job *j);
+int plot_kind_stiffness(plot_job *j);
+int plot_kind_campbell(plot_job *j);
+
+#endif
