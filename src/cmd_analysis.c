@@ -86,20 +86,21 @@ static void map_max(const tf_map *m, size_t *ix, size_t *iy)
 /* Every analysis takes these, in this order, before its own. */
 #define ANALYSIS_OPTS(T, NFFT_LO, NFFT_NOTE, OVERLAP_NOTE)                                               \
     OPT_TEXT_(T, a.signal, "signal", NULL, "the signal parameter", "the signal (signals lists them)"),   \
-    OPT_PARAM_(T, a.window, "window", P_WINDOW, NULL, "the window parameter", NULL),                    \
+    OPT_PARAM_(T, a.window, "window", P_WINDOW, NULL, "the window parameter",                          \
+               "hann, hamming, blackman, flattop or rect"),                                        \
     OPT_INT_(T, a.nfft, "nfft", NFFT_LO, 16777216, NULL, NFFT_NOTE, "samples per segment"),             \
-    OPT_PARAM_(T, a.overlap, "overlap", P_OVERLAP, NULL, OVERLAP_NOTE, NULL),                           \
-    OPT_PARAM_(T, a.scale, "scale", P_SCALE, NULL, "the scale parameter", NULL),                        \
-    OPT_PARAM_(T, a.db, "db", P_DB, NULL, "the db parameter", NULL),                                    \
+    OPT_PARAM_(T, a.overlap, "overlap", P_OVERLAP, NULL, OVERLAP_NOTE, "of segments and frames"),       \
+    OPT_PARAM_(T, a.scale, "scale", P_SCALE, NULL, "the scale parameter", "peak, rms, power or psd"),   \
+    OPT_PARAM_(T, a.db, "db", P_DB, NULL, "the db parameter", "on: levels in dB re ref"),               \
     OPT_TEXT_(T, a.ref, "ref", NULL, "1", "the dB reference, a positive number in the signal's unit"),  \
-    OPT_PARAM_(T, a.detrend, "detrend", P_DETREND, NULL, "the detrend parameter", NULL),                \
-    OPT_QUANTITY_(T, a.from, "from", Q_TIME, "s", NULL, "the start", "the span's start (s)"),           \
-    OPT_QUANTITY_(T, a.to, "to", Q_TIME, "s", NULL, "the end", "the span's end (s)")
+    OPT_PARAM_(T, a.detrend, "detrend", P_DETREND, NULL, "the detrend parameter", "mean or none"),      \
+    OPT_QUANTITY_(T, a.from, "from", Q_TIME, "s", NULL, "the start", "the span's start in s"),          \
+    OPT_QUANTITY_(T, a.to, "to", Q_TIME, "s", NULL, "the end", "the span's end in s")
 
 #define NFFT_PARAM_OR(N) "the nfft parameter, or " GS_STR(N) " when it is 0"
 
 static const opt_def spectrum_options[] = {
-    ANALYSIS_OPTS(spectrum_request, 0, "the nfft parameter (0: the span in one segment)",
+    ANALYSIS_OPTS(spectrum_request, 0, "the nfft parameter; 0: the span in one segment",
                   "the overlap parameter"),
     OPT_END,
 };

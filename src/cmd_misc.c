@@ -21,6 +21,15 @@ static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
     const command_def *c = command_find(what);
     if (c) {
         fprintf(ctx->out, "usage: %s\n  %s\n\n%s\n", c->usage, c->summary, c->details);
+        if (c->opts) {
+            fprintf(ctx->out, "\noptions:\n");
+            for (const opt_def *o = c->opts; o->name; o++) {
+                char name[48], line[512];
+                snprintf(name, sizeof name, "%s=", o->name);
+                opts_describe(o, line, sizeof line);
+                fprintf(ctx->out, "  %-10s %s\n", name, line);
+            }
+        }
         return GS_OK;
     }
     int id = param_find(what);

@@ -40,7 +40,7 @@ static const opt_def plot_options[] = {
     OPT_TEXT_(plot_request, file, "file", NULL, "<outdir>/<session>-<kind>.png", "the PNG to write"),
     OPT_TEXT_(plot_request, from, "from", NULL, "the whole axis", "the axis from (s, Hz or rpm by kind)"),
     OPT_TEXT_(plot_request, to, "to", NULL, "the whole axis", "the axis to"),
-    OPT_PARAM_(plot_request, db, "db", P_DB, NULL, "the view's (colour maps: on)", "levels in dB"),
+    OPT_PARAM_(plot_request, db, "db", P_DB, NULL, "the view's; colour maps on", "levels in dB"),
     OPT_TEXT_(plot_request, size, "size", "1200x800", NULL, "WxH in pixels"),
     OPT_TEXT_(plot_request, signals, "signals", NULL, "the signal parameter", "plot time: the signals, stacked"),
     OPT_TEXT_(plot_request, orders, "orders", NULL, "fm1, 2fm1 and fm2", "plot rpmmap: order lines, or none"),

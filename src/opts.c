@@ -35,6 +35,12 @@ const char *opts_default_text(const opt_def *o)
     return o->def ? o->def : o->def_note ? o->def_note : "-";
 }
 
+void opts_describe(const opt_def *o, char *buf, size_t n)
+{
+    const char *help = o->help ? o->help : o->type == OPT_PARAM ? param_def_of(o->param)->help : "";
+    snprintf(buf, n, "%s (default %s)", help, opts_default_text(o));
+}
+
 /* "time or rpm", "a, b or c" */
 static void choice_list(const char *const *choices, char *buf, size_t n)
 {

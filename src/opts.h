@@ -84,4 +84,8 @@ void opts_names(const opt_def *opts, char *buf, size_t n);
 /* The default as help shows it: def, else def_note, else "-". */
 const char *opts_default_text(const opt_def *o);
 
+/* One line of help about o: what it is (a parameter's own help when the
+ * table gives none) and its default, as help CMD and the man page say it. */
+void opts_describe(const opt_def *o, char *buf, size_t n);
+
 #endif

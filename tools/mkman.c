@@ -36,6 +36,17 @@ static void commands(void)
         printf(".\n");
         roff(c->details);
         printf("\n");
+        if (c->opts) {
+            printf(".RS\n.sp\n.PD 0\n");
+            for (const opt_def *o = c->opts; o->name; o++) {
+                char line[512];
+                opts_describe(o, line, sizeof line);
+                printf(".TP 12\n.BI %s= \"\"\n", o->name);
+                roff(line);
+                printf("\n");
+            }
+            printf(".PD\n.RE\n");
+        }
     }
 }
 
