@@ -54,6 +54,8 @@ typedef struct plot_job {
     const char *kind;
     const plot_request *rq;
     const view_meta *m;         /* the view plotted, or NULL */
+    quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
+    int opened;                 /* plot_open started gnuplot: plot_end finishes */
     char path[1024];            /* the target */
     char tmp[1100];             /* rendered here, then renamed */
     int width, height;
@@ -105,16 +107,15 @@ static int png_signature(const char *path)
 }
 
 /* The target path, the output directory made if needed, the file checked,
- * gnuplot started with the terminal set.  range_kind says what from= and
- * to= mean for this kind (Q_NONE: not taken). */
-static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const plot_request *rq,
-                      quantity_kind range_kind)
+ * gnuplot started with the terminal set.  Each kind opens its job once its
+ * own checks have passed, so that a refused plot makes no directory and
+ * starts no gnuplot. */
+static int plot_open(plot_job *j)
 {
-    memset(j, 0, sizeof *j);
-    j->ctx = ctx;
-    j->kind = kind;
-    j->rq = rq;
-    j->from = j->to = NAN;
+    gs_ctx *ctx = j->ctx;
+    const plot_request *rq = j->rq;
+    const char *kind = j->kind;
+    quantity_kind range_kind = j->range;
     gs_session *s = ctx->session;
     if (parse_size(j, rq->size.v) != GS_OK)
         return GS_ERR;
@@ -178,6 +179,7 @@ static int plot_begin(plot_job *j, gs_ctx *ctx, const char *kind, const plot_req
         gp_close(j->gp);
         return cmd_fail(ctx, "plot: %s", j->e.msg);
     }
+    j->opened = 1;
     return GS_OK;
 }
 
@@ -318,6 +320,8 @@ int plot_kind_time(plot_job *j)
     const char *signals = j->rq->signals.v;
     if (!s->signals.n && !s->imported.ncols)
         return jfail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     const signal_set *sg = &s->signals;
     const imported_set *im = &s->imported;
     char list[512];
@@ -640,6 +644,8 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
 
 int plot_kind_waterfall(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     gs_session *s = j->ctx->session;
     const analysis_views *v = &s->views;
     const view_meta *m = &v->wf_m;
@@ -697,6 +703,8 @@ int plot_kind_waterfall(plot_job *j)
 
 int plot_kind_stiffness(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     gs_session *s = j->ctx->session;
     stiffness_curves c;
     if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
@@ -743,6 +751,8 @@ int plot_kind_stiffness(plot_job *j)
 
 int plot_kind_campbell(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     gs_session *s = j->ctx->session;
     campbell_table c;
     if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
@@ -808,18 +818,24 @@ int plot_kind_campbell(plot_job *j)
 
 int plot_kind_spectrum(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
     return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), 1);
 }
 
 int plot_kind_orderspectrum(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
     return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order", 0);
 }
 
 int plot_kind_stft(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
     char xl[32], yl[32];
     snprintf(xl, sizeof xl, "time [%s]", time_unit(j->m));
@@ -861,12 +877,16 @@ int plot_kind_rpmmap(plot_job *j)
             orders[norders++] = o;
         }
     }
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     return plot_map(j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
                     "frequency [Hz]", "Hz", orders, norders, order_names);
 }
 
 int plot_kind_ordermap(plot_job *j)
 {
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
     return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
                     "order", NULL, 0, NULL);
@@ -907,10 +927,17 @@ static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
         return cmd_fail(ctx, "plot %s: the %s is of earlier signals than the present ones; compute it again "
                         "(%s)", k->name, needs, needs);
     plot_job j;
-    if (plot_begin(&j, ctx, k->name, &rq, k->plot_range) != GS_OK)
-        return GS_ERR;
+    memset(&j, 0, sizeof j);
+    j.ctx = ctx;
+    j.kind = k->name;
+    j.rq = &rq;
     j.m = m;
-    return plot_end(&j, k->plot(&j));
+    j.range = k->plot_range;
+    j.from = j.to = NAN;
+    int rc = k->plot(&j);
+    if (!j.opened)      /* refused before gnuplot started: the message is made */
+        return j.own ? cmd_fail(ctx, "%s", j.e.msg) : GS_ERR;
+    return plot_end(&j, rc);
 }
 
 static const char *plot_choice(int i)
