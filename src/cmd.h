@@ -88,29 +88,11 @@ int export_rpmmap(gs_ctx *ctx, int argc, lex_word *argv);
 int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv);
 int export_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv);
 
-/* Data the plots share with the exports, computed next to them. */
-#define MAX_ECC 16
-typedef struct stiffness_curves {
-    int n, rows;
-    double ecc[MAX_ECC];        /* m */
-    double *angle_deg;          /* pinion angle over one revolution */
-    double *k1[MAX_ECC];        /* stage 1 per eccentricity, N/m */
-    double *k2;                 /* stage 2 against the same pinion angle */
-} stiffness_curves;
-/* ecc=LIST as for stiffness (NULL: the session's eccentricity) */
+/* The command-layer openings of the session's stiffness curves and
+ * Campbell table: parse ecc=LIST / rpm=LO:HI (NULL: the defaults), then
+ * session_stiffness_curves / session_campbell; plot and export share them. */
 int stiffness_curves_get(gs_ctx *ctx, const char *cmd, const char *list, stiffness_curves *out);
-void stiffness_curves_free(stiffness_curves *c);
-
-#define CAMPBELL_LINES 9
-typedef struct campbell_table {
-    double rpm_lo, rpm_hi;
-    int z[4];
-    gearbox_modes modes;
-} campbell_table;
-/* rpm= LO:HI (NULL: 0 .. 1.5 x speed, or 1.2 x the run-up's top) */
 int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_table *out);
-void campbell_lines(const campbell_table *c, double rpm, double out[CAMPBELL_LINES]);
-extern const char *const campbell_line_names[CAMPBELL_LINES];
 
 /* How the analysis views' values read (cmd_analysis.c): the unit of a
  * value in a scale ("m/s^2", "(m/s^2)^2/Hz", "dB re 1 m/s^2"), the value

@@ -77,7 +77,7 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
         const char *changed;
         const mesh_table *t = &s->stiffness.table[stage];
         fprintf(ctx->out, "stiffness stage %d: ", stage + 1);
-        if (gearbox_table_current(s, stage, &changed))
+        if (gearbox_table_current(&s->stiffness, &s->params, stage, &changed))
             fprintf(ctx->out, "current (%d points over %s, built in %.3g s)\n", t->n,
                     t->period > 3.1416 ? "one pinion revolution" : "one mesh cycle",
                     s->stiffness.build_seconds[stage]);

@@ -14,7 +14,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define PI 3.14159265358979323846
 
 /* Progress on the context's error stream, only on a terminal and only
  * once a run has taken a second; "\r" rewrites one line. */
@@ -170,12 +169,9 @@ static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
 {
     (void)argc;
     (void)argv;
-    gearbox_model m;
     gearbox_modes md;
-    gs_err e;
-    if (gearbox_model_from_session(ctx->session, &m, &e) != GS_OK ||
-        gearbox_compute_modes(&m, &md, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
+    if (session_modes(ctx->session, &md, &ctx->err) != GS_OK)
+        return GS_ERR;
     for (int i = 0; i < md.n_undamped; i++) {
         if (md.f_undamped[i] == 0)
             fprintf(ctx->out, "mode %d 0 rigid-body\n", i + 1);
@@ -279,18 +275,10 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     return GS_OK;
 }
 
-/* The Campbell (interference) table: the damped natural frequencies of the
- * linearised model (they do not depend on speed here: no gyroscopic or
- * speed-dependent terms) beside the excitation lines fr1, fr2, fr3, fm1,
- * fm2 and their harmonics, against the pinion speed. */
 int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_table *out)
 {
     memset(out, 0, sizeof *out);
-    gs_session *s = ctx->session;
-    double lo = 0, hi = 1.5 * params_num(&s->params, P_SPEED);
-    if (!s->params.v[P_RUNUP].off)
-        hi = 1.2 * fmax(s->params.v[P_RUNUP].lo, s->params.v[P_RUNUP].hi);
-    gs_err e;
+    double range[2];
     if (rpm_range) {
         /* LO:HI with the unit on either or both ("0:3000rpm", "0rpm:50Hz") */
         char a[64], b[64];
@@ -298,46 +286,23 @@ int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_t
         const char *unit = rpm_range + strlen(rpm_range);
         while (unit > rpm_range && (isalpha((unsigned char)unit[-1]) || unit[-1] == '/'))
             unit--;
-        double x, y;
+        gs_err e;
         int ok = colon && colon - rpm_range < 60 && strlen(colon + 1) < 60;
         if (ok) {
             snprintf(a, sizeof a, "%.*s", (int)(colon - rpm_range), rpm_range);
             snprintf(b, sizeof b, "%s", colon + 1);
             if (!strpbrk(a, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ") && *unit)
                 strncat(a, unit, sizeof a - strlen(a) - 1);
-            ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &x, &e) == GS_OK &&
-                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &y, &e) == GS_OK && x >= 0 && y > x;
+            ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &range[0], &e) == GS_OK &&
+                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &range[1], &e) == GS_OK && range[0] >= 0 &&
+                 range[1] > range[0];
         }
         if (!ok)
             return cmd_fail(ctx, "%s: rpm= takes LO:HI with 0 <= LO < HI, such as 0:3000rpm, got '%s'", cmd,
                             rpm_range);
-        lo = x;
-        hi = y;
     }
-    gearbox_model m;
-    if (gearbox_model_from_session(s, &m, &e) != GS_OK || gearbox_compute_modes(&m, &out->modes, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    out->rpm_lo = lo * 60 / (2 * PI);
-    out->rpm_hi = hi * 60 / (2 * PI);
-    out->z[0] = m.z1;
-    out->z[1] = m.z2;
-    out->z[2] = m.z3;
-    out->z[3] = m.z4;
-    return GS_OK;
+    return session_campbell(ctx->session, rpm_range ? range : NULL, out, &ctx->err);
 }
-
-/* The excitation lines at a pinion speed: fr1 fr2 fr3 fm1 2fm1 3fm1 fm2 2fm2 3fm2. */
-void campbell_lines(const campbell_table *c, double rpm, double out[CAMPBELL_LINES])
-{
-    double fr1 = rpm / 60, fr2 = fr1 * c->z[0] / c->z[1], fr3 = fr2 * c->z[2] / c->z[3];
-    double fm1 = c->z[0] * fr1, fm2 = c->z[2] * fr2;
-    double v[CAMPBELL_LINES] = {fr1, fr2, fr3, fm1, 2 * fm1, 3 * fm1, fm2, 2 * fm2, 3 * fm2};
-    memcpy(out, v, sizeof v);
-}
-
-const char *const campbell_line_names[CAMPBELL_LINES] = {
-    "fr1", "fr2", "fr3", "fm1", "2fm1", "3fm1", "fm2", "2fm2", "3fm2",
-};
 
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
 {

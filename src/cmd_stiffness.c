@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 /* "0,50,100um": a bare item takes the unit of the last item that has one. */
 static int parse_ecc_list(gs_ctx *ctx, const char *cmd, const char *text, double *out, int *n)
 {
@@ -57,60 +55,15 @@ static int parse_stage(gs_ctx *ctx, const char *text, int *stage)
     return cmd_fail(ctx, "stiffness: stage takes 1 or 2, got '%s'", text);
 }
 
-/* The stage-1 tables for a list of eccentricities: the session's cached
- * table where the eccentricity is the session's, a fresh one otherwise. */
-static int stage1_tables(gs_ctx *ctx, const double *ecc, int n, mesh_table *out, int *owned)
-{
-    gs_session *s = ctx->session;
-    gs_err e;
-    for (int i = 0; i < n; i++) {
-        owned[i] = 0;
-        if (ecc[i] == params_num(&s->params, P_ECC)) {
-            out[i] = s->stiffness.table[0];
-        } else if (gearbox_stage1_table(&s->params, ecc[i], &out[i], &e) != GS_OK) {
-            for (int j = 0; j < i; j++)
-                if (owned[j])
-                    mesh_table_free(&out[j]);
-            return cmd_fail_err(ctx, &e);
-        } else {
-            owned[i] = 1;
-        }
-    }
-    return GS_OK;
-}
-
-/* The eccentricities of ecc=LIST (or the session's) with current session
- * tables and, when want_stage1, a stage-1 table for each. */
-typedef struct ecc_tables {
-    int n;
-    double ecc[MAX_ECC];
-    mesh_table t1[MAX_ECC];
-    int owned[MAX_ECC];
-} ecc_tables;
-
+/* ecc=LIST (NULL: the session's) with the session's tables made current. */
 static int ecc_tables_get(gs_ctx *ctx, const char *cmd, const char *list, int want_stage1,
                           ecc_tables *et)
 {
-    gs_session *s = ctx->session;
-    et->n = 1;
-    et->ecc[0] = params_num(&s->params, P_ECC);
-    if (list && parse_ecc_list(ctx, cmd, list, et->ecc, &et->n) != GS_OK)
+    double ecc[MAX_ECC];
+    int n = 0;
+    if (list && parse_ecc_list(ctx, cmd, list, ecc, &n) != GS_OK)
         return GS_ERR;
-    gs_err e;
-    if (gearbox_tables_update(s, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    if (!want_stage1) {
-        memset(et->owned, 0, sizeof et->owned);
-        return GS_OK;
-    }
-    return stage1_tables(ctx, et->ecc, et->n, et->t1, et->owned);
-}
-
-static void free_owned(mesh_table *t, const int *owned, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (owned[i])
-            mesh_table_free(&t[i]);
+    return session_ecc_tables(ctx->session, ecc, n, want_stage1, et, &ctx->err);
 }
 
 static int do_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
@@ -119,7 +72,6 @@ static int do_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
     const char *val[2];
     if (cmd_options(ctx, "stiffness", argc, argv, keys, val) != GS_OK)
         return GS_ERR;
-    gs_session *s = ctx->session;
     int stage = 0;
     if (parse_stage(ctx, val[1], &stage) != GS_OK)
         return GS_ERR;
@@ -128,7 +80,7 @@ static int do_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
         return GS_ERR;
     const int n = et.n;
     const double *ecc = et.ecc;
-    const mesh_table *t2 = &s->stiffness.table[1];
+    const mesh_table *t2 = et.t2;
     fprintf(ctx->out, "stage ecc_um     eps_min  eps_max  k_mean_N/m    k_min_N/m     k_max_N/m\n");
     for (int st = 1; st <= 2; st++) {
         if (stage && st != stage)
@@ -139,7 +91,7 @@ static int do_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
                     t->eps_min, t->eps_max, t->k_mean, t->k_min, t->k_max);
         }
     }
-    free_owned(et.t1, et.owned, n);
+    ecc_tables_free(&et);
     return GS_OK;
 }
 
@@ -171,47 +123,11 @@ static const param_id stiffness_params[] = {
 int stiffness_curves_get(gs_ctx *ctx, const char *cmd, const char *list, stiffness_curves *out)
 {
     memset(out, 0, sizeof *out);
-    gs_session *s = ctx->session;
-    ecc_tables et;
-    if (ecc_tables_get(ctx, cmd, list, 1, &et) != GS_OK)
+    double ecc[MAX_ECC];
+    int n = 0;
+    if (list && parse_ecc_list(ctx, cmd, list, ecc, &n) != GS_OK)
         return GS_ERR;
-    /* one pinion revolution at the table's resolution; stage 2 turns with
-     * gear 2, so its pinion angle is beta1 z1/z2 */
-    const int z1 = params_int(&s->params, P_Z1), z2 = params_int(&s->params, P_Z2);
-    const int rows = z1 * params_int(&s->params, P_TABLE_POINTS);
-    out->n = et.n;
-    out->rows = rows;
-    out->angle_deg = malloc((size_t)rows * sizeof *out->angle_deg);
-    out->k2 = malloc((size_t)rows * sizeof *out->k2);
-    int ok = out->angle_deg && out->k2;
-    for (int i = 0; i < et.n && ok; i++) {
-        out->ecc[i] = et.ecc[i];
-        out->k1[i] = malloc((size_t)rows * sizeof *out->k1[i]);
-        ok = out->k1[i] != NULL;
-    }
-    if (!ok) {
-        free_owned(et.t1, et.owned, et.n);
-        stiffness_curves_free(out);
-        return cmd_fail(ctx, "%s: out of memory", cmd);
-    }
-    for (int r = 0; r < rows; r++) {
-        double beta = 2 * PI * r / rows;
-        out->angle_deg[r] = 360.0 * r / rows;
-        for (int i = 0; i < et.n; i++)
-            out->k1[i][r] = mesh_stiffness_at(&et.t1[i], beta);
-        out->k2[r] = mesh_stiffness_at(&s->stiffness.table[1], beta * z1 / z2);
-    }
-    free_owned(et.t1, et.owned, et.n);
-    return GS_OK;
-}
-
-void stiffness_curves_free(stiffness_curves *c)
-{
-    free(c->angle_deg);
-    free(c->k2);
-    for (int i = 0; i < MAX_ECC; i++)
-        free(c->k1[i]);
-    memset(c, 0, sizeof *c);
+    return session_stiffness_curves(ctx->session, ecc, n, out, &ctx->err);
 }
 
 int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)

@@ -1,6 +1,5 @@
 /* gearbox.c - see gearbox.h */
 #include "gearbox.h"
-#include "session.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -47,6 +46,14 @@ int gearbox_geom_from_params(const gs_params *p, gearbox_geom *out, gs_err *e)
     return GS_OK;
 }
 
+int gearbox_check(const gs_params *p, gs_err *e)
+{
+    if (params_check(p, e) != GS_OK)
+        return GS_ERR;
+    gearbox_geom g;
+    return gearbox_geom_from_params(p, &g, e);
+}
+
 void stiffness_cache_init(stiffness_cache *c)
 {
     memset(c, 0, sizeof *c);
@@ -69,9 +76,8 @@ static const param_id *deps_of(int stage, size_t *n)
     return stage ? stage2_deps : stage1_deps;
 }
 
-int gearbox_table_current(const gs_session *s, int stage, const char **changed)
+int gearbox_table_current(const stiffness_cache *c, const gs_params *p, int stage, const char **changed)
 {
-    const stiffness_cache *c = &s->stiffness;
     if (changed)
         *changed = NULL;
     if (!c->built[stage])
@@ -79,7 +85,7 @@ int gearbox_table_current(const gs_session *s, int stage, const char **changed)
     size_t n;
     const param_id *deps = deps_of(stage, &n);
     for (size_t i = 0; i < n; i++)
-        if (!param_equal(deps[i], &s->params.v[deps[i]], &c->from[stage].v[deps[i]])) {
+        if (!param_equal(deps[i], &p->v[deps[i]], &c->from[stage].v[deps[i]])) {
             if (changed)
                 *changed = param_def_of(deps[i])->name;
             return 0;
@@ -94,26 +100,25 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-int gearbox_tables_update(gs_session *s, gs_err *e)
+int gearbox_tables_update(stiffness_cache *c, const gs_params *p, gs_err *e)
 {
-    stiffness_cache *c = &s->stiffness;
     if (!c->from) {
         c->from = calloc(2, sizeof *c->from);
         if (!c->from)
             return gs_fail(e, "out of memory");
     }
     gearbox_geom g;
-    if (gearbox_geom_from_params(&s->params, &g, e) != GS_OK)
+    if (gearbox_geom_from_params(p, &g, e) != GS_OK)
         return GS_ERR;
     for (int stage = 0; stage < 2; stage++) {
-        if (gearbox_table_current(s, stage, NULL))
+        if (gearbox_table_current(c, p, stage, NULL))
             continue;
         double t0 = now();
         mesh_table t;
         mesh_eval ev;
-        double ecc = stage ? 0 : params_num(&s->params, P_ECC);
-        double gamma = stage ? 0 : params_num(&s->params, P_GAMMA);
-        int points = params_int(&s->params, P_TABLE_POINTS), fnd = params_int(&s->params, P_FOUNDATION);
+        double ecc = stage ? 0 : params_num(p, P_ECC);
+        double gamma = stage ? 0 : params_num(p, P_GAMMA);
+        int points = params_int(p, P_TABLE_POINTS), fnd = params_int(p, P_FOUNDATION);
         if (mesh_table_build(&t, &g.stage[stage], ecc, gamma, points, fnd, e) != GS_OK)
             return GS_ERR;
         if (mesh_eval_build(&ev, &g.stage[stage], ecc, gamma, points, fnd, e) != GS_OK) {
@@ -127,7 +132,7 @@ int gearbox_tables_update(gs_session *s, gs_err *e)
         c->table[stage] = t;
         c->eval[stage] = ev;
         c->built[stage] = 1;
-        c->from[stage] = s->params;
+        c->from[stage] = *p;
         c->build_seconds[stage] = now() - t0;
     }
     return GS_OK;
@@ -144,11 +149,10 @@ int gearbox_stage1_table(const gs_params *p, double ecc, mesh_table *t, gs_err *
                             params_int(p, P_TABLE_POINTS), params_int(p, P_FOUNDATION), e);
 }
 
-int gearbox_model_from_session(gs_session *s, gearbox_model *m, gs_err *e)
+int gearbox_model_build(stiffness_cache *c, const gs_params *p, gearbox_model *m, gs_err *e)
 {
-    if (gearbox_tables_update(s, e) != GS_OK)
+    if (gearbox_tables_update(c, p, e) != GS_OK)
         return GS_ERR;
-    const gs_params *p = &s->params;
     gearbox_geom g;
     if (gearbox_geom_from_params(p, &g, e) != GS_OK)
         return GS_ERR;
@@ -179,8 +183,8 @@ int gearbox_model_from_session(gs_session *s, gearbox_model *m, gs_err *e)
     m->cos_phi1 = cos(m->phi1);
     m->sin_phi1 = sin(m->phi1);
     m->cos_phi2 = cos(m->phi2);
-    m->k1 = &s->stiffness.eval[0];
-    m->k2 = &s->stiffness.eval[1];
+    m->k1 = &c->eval[0];
+    m->k2 = &c->eval[1];
     m->k1_mean = m->k1->k_mean;
     m->k2_mean = m->k2->k_mean;
     /* mesh damping from the ratio and the equivalent torsional mass of each

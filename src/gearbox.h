@@ -10,8 +10,7 @@
 #include "dynamics.h"
 #include "stiffness.h"
 
-struct gs_params;
-struct gs_session;
+#include "params.h"
 
 typedef struct gearbox_geom {
     gear_geom gear[4];      /* pinion 1, gear 2, pinion 3, gear 4 */
@@ -21,7 +20,11 @@ typedef struct gearbox_geom {
 /* Geometry of both stages, with every refusal of model.md section 1, and
  * for stage 1 also at a0 +- ecc (the eccentric pinion must mesh at every
  * angle). */
-int gearbox_geom_from_params(const struct gs_params *p, gearbox_geom *out, gs_err *e);
+int gearbox_geom_from_params(const gs_params *p, gearbox_geom *out, gs_err *e);
+
+/* Everything that must hold for a gearbox to be built from p: the
+ * registry's cross-parameter checks (params_check), then the geometry. */
+int gearbox_check(const gs_params *p, gs_err *e);
 
 /* Cached TVMS tables of a session: built on demand, rebuilt only when a
  * parameter they depend on changed. */
@@ -30,25 +33,26 @@ typedef struct stiffness_cache {
     mesh_table table[2];        /* over the pinion angle: stiffness, export */
     mesh_eval eval[2];          /* the same stiffness for the equations of motion */
     double build_seconds[2];
-    struct gs_params *from;     /* the parameters each was built from */
+    gs_params *from;            /* the parameters each was built from */
 } stiffness_cache;
 
 void stiffness_cache_init(stiffness_cache *c);
 void stiffness_cache_free(stiffness_cache *c);
 
-/* Make both tables current for the session's parameters. */
-int gearbox_tables_update(struct gs_session *s, gs_err *e);
+/* Make both tables current for the parameters p. */
+int gearbox_tables_update(stiffness_cache *c, const gs_params *p, gs_err *e);
 
-/* Is the table of stage (0 or 1) current?  When it is not and was built,
- * *changed names the first parameter that changed since. */
-int gearbox_table_current(const struct gs_session *s, int stage, const char **changed);
+/* Is the table of stage (0 or 1) current for p?  When it is not and was
+ * built, *changed names the first parameter that changed since. */
+int gearbox_table_current(const stiffness_cache *c, const gs_params *p, int stage, const char **changed);
 
 /* Build a stage-1 table for another eccentricity without touching the
  * session's cache (the stiffness command's ecc=LIST). */
-int gearbox_stage1_table(const struct gs_params *p, double ecc, mesh_table *t, gs_err *e);
+int gearbox_stage1_table(const gs_params *p, double ecc, mesh_table *t, gs_err *e);
 
-/* The dynamic model of the session (tables made current first).  The model
- * points at the session's tables: it is valid until they are rebuilt. */
-int gearbox_model_from_session(struct gs_session *s, gearbox_model *m, gs_err *e);
+/* The dynamic model of parameters p (the cache's tables made current
+ * first).  The model points at the cache's tables: it is valid until they
+ * are rebuilt. */
+int gearbox_model_build(stiffness_cache *c, const gs_params *p, gearbox_model *m, gs_err *e);
 
 #endif

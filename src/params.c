@@ -1,6 +1,5 @@
 /* params.c - the parameter table and value parsing (see params.h). */
 #include "params.h"
-#include "gearbox.h"
 #include "strutil.h"
 
 #include <math.h>
@@ -376,8 +375,7 @@ int params_check(const gs_params *p, gs_err *e)
     double fs = params_num(p, P_FS);
     if (duration * fs < 2)
         return gs_fail(e, "duration x fs gives fewer than 2 samples (%g s at %g Hz)", duration, fs);
-    gearbox_geom g;
-    return gearbox_geom_from_params(p, &g, e);
+    return GS_OK;
 }
 
 double params_effective_tout(const gs_params *p)

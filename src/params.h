@@ -87,7 +87,8 @@ int param_equal(param_id id, const param_value *a, const param_value *b);
 int params_equal(const gs_params *a, const gs_params *b);
 
 /* Checks that involve more than one parameter (a settle time inside the
- * duration, ...). */
+ * duration, ...).  The gearbox's geometry is checked a layer up, by
+ * gearbox_check, which also runs these. */
 int params_check(const gs_params *p, gs_err *e);
 
 /* The load torque in force: Tout, or Tin (z2/z1)(z4/z3) when it is auto. */

@@ -1,6 +1,7 @@
 /* session.c - sessions and session files (see session.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "session.h"
+#include "gearbox.h"
 #include "lexer.h"
 #include "strutil.h"
 
@@ -227,7 +228,7 @@ int session_load(const char *path, gs_params *out, gs_err *e)
         rc = gs_fail(e, "cannot read '%s': %s", path, strerror(errno));
     free(line);
     fclose(f);
-    if (rc == GS_OK && params_check(&p, &le) != GS_OK)
+    if (rc == GS_OK && gearbox_check(&p, &le) != GS_OK)
         rc = gs_fail(e, "%s: %s", path, le.msg);
     if (rc == GS_OK)
         *out = p;

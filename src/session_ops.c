@@ -9,7 +9,7 @@
 
 int session_set_params(gs_session *s, const gs_params *next, gs_err *e)
 {
-    if (params_check(next, e) != GS_OK)
+    if (gearbox_check(next, e) != GS_OK)
         return GS_ERR;
     if (!params_equal(next, &s->params))
         s->modified = 1;
@@ -79,7 +79,7 @@ int session_run_params(const gs_session *s, const run_request *rq, gs_params *ou
     if (!p.v[P_RUNUP].off && params_int(&p, P_DRIVE) == 0)
         return gs_fail(e, "run: runup is set but drive is torque, which keeps the speed constant "
                        "(set drive speed, or give runup= to run)");
-    if (params_check(&p, &pe) != GS_OK)
+    if (gearbox_check(&p, &pe) != GS_OK)
         return gs_fail(e, "run: %s", pe.msg);
     *out = p;
     return GS_OK;
@@ -95,7 +95,7 @@ int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result
     gs_params saved = s->params;
     s->params = *p;
     gearbox_model m;
-    int rc = gearbox_model_from_session(s, &m, e);
+    int rc = gearbox_model_build(&s->stiffness, &s->params, &m, e);
     s->params = saved;
     if (rc != GS_OK)
         return GS_ERR;

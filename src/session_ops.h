@@ -81,4 +81,56 @@ typedef struct run_result {
  * stale.  On failure the session's signals are untouched. */
 int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e);
 
+/* ---- what the model's parameters imply ---------------------------------- */
+
+/* The dynamic model of the session's parameters (its tables made current). */
+int session_model(gs_session *s, gearbox_model *m, gs_err *e);
+
+/* Natural frequencies of the linearised model (modes). */
+int session_modes(gs_session *s, gearbox_modes *out, gs_err *e);
+
+#define MAX_ECC 16
+
+/* The session's tables made current and, when want_stage1, a stage-1
+ * table for each eccentricity (n = 0: the session's own): the session's
+ * cached table where the eccentricity is the session's, a fresh one
+ * otherwise (the session's ecc is not changed). */
+typedef struct ecc_tables {
+    int n;
+    double ecc[MAX_ECC];        /* m */
+    mesh_table t1[MAX_ECC];
+    int owned[MAX_ECC];         /* t1[i] is a fresh table, freed by ecc_tables_free */
+    const mesh_table *t2;       /* stage 2, the session's */
+} ecc_tables;
+int session_ecc_tables(gs_session *s, const double *ecc, int n, int want_stage1, ecc_tables *out,
+                       gs_err *e);
+void ecc_tables_free(ecc_tables *t);
+
+/* Stage 1 per eccentricity and stage 2 over one pinion revolution at the
+ * table's resolution: the data of the paper's Fig. 19. */
+typedef struct stiffness_curves {
+    int n, rows;
+    double ecc[MAX_ECC];        /* m */
+    double *angle_deg;          /* pinion angle over one revolution */
+    double *k1[MAX_ECC];        /* stage 1 per eccentricity, N/m */
+    double *k2;                 /* stage 2 against the same pinion angle */
+} stiffness_curves;
+int session_stiffness_curves(gs_session *s, const double *ecc, int n, stiffness_curves *out, gs_err *e);
+void stiffness_curves_free(stiffness_curves *c);
+
+/* The Campbell (interference) table: the damped natural frequencies beside
+ * the excitation lines against the pinion speed. */
+#define CAMPBELL_LINES 9
+typedef struct campbell_table {
+    double rpm_lo, rpm_hi;
+    int z[4];
+    gearbox_modes modes;
+} campbell_table;
+/* rpm_range: LO, HI in rad/s, or NULL for 0 .. 1.5 x speed (1.2 x the
+ * run-up's top speed when a run-up is set). */
+int session_campbell(gs_session *s, const double *rpm_range, campbell_table *out, gs_err *e);
+/* The excitation lines at a pinion speed: fr1 fr2 fr3 fm1 2fm1 3fm1 fm2 2fm2 3fm2. */
+void campbell_lines(const campbell_table *c, double rpm, double out[CAMPBELL_LINES]);
+extern const char *const campbell_line_names[CAMPBELL_LINES];
+
 #endif

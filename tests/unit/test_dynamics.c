@@ -16,7 +16,7 @@
 static int model_of(gs_session *s, gearbox_model *m)
 {
     gs_err e;
-    if (gearbox_model_from_session(s, m, &e) != GS_OK) {
+    if (gearbox_model_build(&s->stiffness, &s->params, m, &e) != GS_OK) {
         printf("# model: %s\n", e.msg);
         return GS_ERR;
     }

@@ -98,7 +98,7 @@ static void refusals(void)
     gs_params q;
     params_defaults(&q);
     q.v[P_BORE_PINION].num = 30e-3;
-    check_int(params_check(&q, &e), GS_ERR, "params_check refuses a bore past the root");
+    check_int(gearbox_check(&q, &e), GS_ERR, "gearbox_check refuses a bore past the root");
     check_str(e.msg, "stage 1: bore radius 30 mm must be below the root radius 27.5 mm of the 30-tooth gear",
               "registry bore message names the stage");
 }
@@ -236,17 +236,17 @@ static void session_cache(void)
     session_init(&s);
     gs_err e;
     const char *changed;
-    check_true(!gearbox_table_current(&s, 0, &changed) && changed == NULL, "no tables at first");
-    check_int(gearbox_tables_update(&s, &e), GS_OK, "tables build for the default session");
-    check_true(gearbox_table_current(&s, 0, NULL) && gearbox_table_current(&s, 1, NULL), "both current");
+    check_true(!gearbox_table_current(&s.stiffness, &s.params, 0, &changed) && changed == NULL, "no tables at first");
+    check_int(gearbox_tables_update(&s.stiffness, &s.params, &e), GS_OK, "tables build for the default session");
+    check_true(gearbox_table_current(&s.stiffness, &s.params, 0, NULL) && gearbox_table_current(&s.stiffness, &s.params, 1, NULL), "both current");
     double k2 = s.stiffness.table[1].k_mean, k1 = s.stiffness.table[0].k_mean;
     s.params.v[P_ECC].num = 100e-6;
-    check_true(!gearbox_table_current(&s, 0, &changed), "ecc makes stage 1 stale");
+    check_true(!gearbox_table_current(&s.stiffness, &s.params, 0, &changed), "ecc makes stage 1 stale");
     check_str(changed, "ecc", "and names ecc");
-    check_true(gearbox_table_current(&s, 1, NULL), "stage 2 stays current when ecc changes");
+    check_true(gearbox_table_current(&s.stiffness, &s.params, 1, NULL), "stage 2 stays current when ecc changes");
     mesh_table *t2 = &s.stiffness.table[1];
     double *k2_array = t2->k;
-    check_int(gearbox_tables_update(&s, &e), GS_OK, "rebuild");
+    check_int(gearbox_tables_update(&s.stiffness, &s.params, &e), GS_OK, "rebuild");
     check_true(s.stiffness.table[1].k == k2_array, "stage 2 was not rebuilt");
     check_rel(s.stiffness.table[1].k_mean, k2, 0, "stage 2 does not change with e");
     check_int(s.stiffness.table[0].n, 30 * 256, "stage 1 now spans a revolution");
