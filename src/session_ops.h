@@ -81,6 +81,28 @@ typedef struct run_result {
  * stale.  On failure the session's signals are untouched. */
 int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e);
 
+/* ---- measured signals -------------------------------------------------- */
+
+typedef struct import_request {
+    const char *file;           /* CSV, or a level-5 MAT-file (.mat) */
+    double fs;                  /* Hz, 0: from the file's time column, or none */
+    double rpm;                 /* a constant speed for the labels, rad/s, 0: none */
+    const char *columns;        /* LIST to keep, in that order, or NULL */
+    const char *unit;           /* the columns' unit, or NULL */
+    const char *prefix;         /* put before every name, or NULL */
+} import_request;
+
+typedef struct import_result {
+    size_t ncols, n;
+    double fs;                  /* 0: no sampling rate */
+    char names[512];            /* the signals' names, space separated */
+    char scalars[512];          /* a MAT-file's scalars, not used */
+} import_result;
+
+/* Read a file's signals; they replace the imported set only when all of it
+ * was read, and views of the earlier import become stale. */
+int session_import(gs_session *s, const import_request *rq, import_result *r, gs_err *e);
+
 /* ---- what the model's parameters imply ---------------------------------- */
 
 /* The dynamic model of the session's parameters (its tables made current). */
