@@ -26,6 +26,10 @@ count() { # name log status
 ./build/unit_tests > "$out/unit.log" 2>&1
 count unit "$out/unit.log" $?
 
+# the architecture, read off the objects (docs/architecture.md)
+python3 tests/layers.py build > "$out/layers.log" 2>&1
+count layers "$out/layers.log" $?
+
 for t in tests/*.exp; do
     name=$(basename "$t" .exp)
     tmp=$(mktemp -d "${TMPDIR:-/tmp}/gearscope-test.XXXXXX")
