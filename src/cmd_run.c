@@ -111,15 +111,10 @@ const command_def cmd_run = {
 static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
                               const char *meaning)
 {
-    double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY;
-    for (size_t k = 0; k < n; k++) {
-        sum += x[k];
-        sq += x[k] * x[k];
-        lo = fmin(lo, x[k]);
-        hi = fmax(hi, x[k]);
-    }
+    signal_stats st;
+    signal_stats_of(x, n, &st);
     fprintf(ctx->out, "%-8s %-6s %14.6g %14.6g %14.6g %14.6g  %s\n", name, unit[0] ? unit : "-",
-            sum / (double)n, sqrt(sq / (double)n), lo, hi, meaning);
+            st.mean, st.rms, st.min, st.max, meaning);
 }
 
 static int do_signals(gs_ctx *ctx, int argc, lex_word *argv)

@@ -1,6 +1,7 @@
 /* signals.c - see signals.h */
 #include "signals.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -70,4 +71,19 @@ void signal_set_free(signal_set *s)
         s->v[i] = NULL;
     }
     s->n = s->cap = 0;
+}
+
+void signal_stats_of(const double *x, size_t n, signal_stats *out)
+{
+    double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        sum += x[k];
+        sq += x[k] * x[k];
+        lo = fmin(lo, x[k]);
+        hi = fmax(hi, x[k]);
+    }
+    out->mean = sum / (double)n;
+    out->rms = sqrt(sq / (double)n);
+    out->min = lo;
+    out->max = hi;
 }

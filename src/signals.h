@@ -32,6 +32,12 @@ const char *signal_help(signal_id i);
 /* -1 when unknown */
 int signal_find(const char *name);
 
+/* Mean, rms, minimum and maximum of n samples (n > 0). */
+typedef struct signal_stats {
+    double mean, rms, min, max;
+} signal_stats;
+void signal_stats_of(const double *x, size_t n, signal_stats *out);
+
 int signal_set_alloc(signal_set *s, size_t cap, double fs, gs_err *e);
 void signal_set_free(signal_set *s);
 /* bytes a run of n samples needs */
