@@ -38,6 +38,8 @@ typedef struct gs_ctx {
     int quit;               /* quit was asked */
     int quit_warned;        /* unsaved changes were pointed out once */
     int failures;           /* commands that failed so far */
+    int runs_total;         /* runs the script or -c line holds (0: not known) */
+    int runs_done;          /* runs started so far */
     gs_err err;             /* message of the failing command */
 } gs_ctx;
 

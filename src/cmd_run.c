@@ -15,13 +15,27 @@
 #include <unistd.h>
 
 
-/* Progress on the context's error stream, only on a terminal and only
- * once a run has taken a second; "\r" rewrites one line. */
+/* Progress on the context's error stream when it is a terminal, wherever
+ * the run comes from (the prompt, a script, -c), once a run has taken a
+ * second; "\r" rewrites one line.  In a script of several runs the line
+ * says which run of how many, and how far the script is by its runs. */
 typedef struct progress_state {
     double start;
-    int shown;
+    int shown;              /* the longest line shown, 0: none */
     FILE *to;
+    int run, runs;          /* this is run `run` of `runs` (runs < 2: say nothing of it) */
+    double delay;           /* s of wall time before the first line */
 } progress_state;
+
+/* A run that ends within a second needs no progress line;
+ * GEARSCOPE_PROGRESS_DELAY sets another wait (the tests' 0). */
+static double progress_delay(void)
+{
+    const char *env = getenv("GEARSCOPE_PROGRESS_DELAY");
+    char *end;
+    double d = env && *env ? strtod(env, &end) : 1;
+    return env && *env && !*end && d >= 0 ? d : 1;
+}
 
 static double wall_now(void)
 {
@@ -35,13 +49,26 @@ static void show_progress(void *arg, double t, double duration, const signal_set
     (void)so_far;
     progress_state *p = arg;
     double w = wall_now() - p->start;
-    if (w < 1 || t <= 0)
+    if (w < p->delay || t <= 0)
         return;
     double eta = w * (duration - t) / t;
-    fprintf(p->to, "\rrun: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s   ", 100 * t / duration, t,
-            duration, eta);
+    char line[160];
+    if (p->runs < 2)
+        snprintf(line, sizeof line, "run: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s", 100 * t / duration, t,
+                 duration, eta);
+    else if (p->run <= p->runs)
+        snprintf(line, sizeof line, "run %d/%d: %3.0f%%  t = %.3g s of %.3g s  %.2gx real time  ETA %.0f s  "
+                 "script %.0f%%", p->run, p->runs, 100 * t / duration, t, duration, t / w, eta,
+                 100 * (p->run - 1 + t / duration) / p->runs);
+    else    /* more runs than the script shows: some come from a sourced file */
+        snprintf(line, sizeof line, "run %d: %3.0f%%  t = %.3g s of %.3g s  %.2gx real time  ETA %.0f s",
+                 p->run, 100 * t / duration, t, duration, t / w, eta);
+    /* pad over a longer line before it, so that nothing of it is left */
+    int n = (int)strlen(line);
+    fprintf(p->to, "\r%s%*s", line, p->shown > n ? p->shown - n : 0, "");
     fflush(p->to);
-    p->shown = 1;
+    if (n > p->shown)
+        p->shown = n;
 }
 
 void run_print_summary(FILE *out, const run_result *res)
@@ -70,17 +97,17 @@ static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
     gs_params p;
     if (session_run_params(ctx->session, &rq, &p, &ctx->err) != GS_OK)
         return GS_ERR;
-    progress_state ps = {wall_now(), 0, ctx->err_out};
+    progress_state ps = {wall_now(), 0, ctx->err_out, ++ctx->runs_done, ctx->runs_total, progress_delay()};
     gs_hooks h = {
         .interrupt = &gs_interrupted,
-        .progress = ctx->interactive && isatty(fileno(ctx->err_out)) ? show_progress : NULL,
+        .progress = isatty(fileno(ctx->err_out)) ? show_progress : NULL,
         .arg = &ps,
     };
     run_result r;
     gs_interrupted = 0;
     int rc = session_run(ctx->session, &p, &h, &r, &ctx->err);
     if (ps.shown)
-        fprintf(ctx->err_out, "\r%60s\r", "");
+        fprintf(ctx->err_out, "\r%*s\r", ps.shown, "");
     if (rc != GS_OK)
         return GS_ERR;
     run_print_summary(ctx->out, &r);
@@ -100,7 +127,9 @@ const command_def cmd_run = {
     "an implicit stepper, and run says which and why.  The summary reads\n"
     "  run: <sim> s simulated, <n> samples at <fs> Hz, <wall> s wall,\n"
     "       <x> x real time, solver <name>, <steps> steps\n"
-    "At a terminal a run longer than a second shows its progress on stderr;\n"
+    "When stderr is a terminal a run longer than a second shows its progress\n"
+    "there, from the prompt, a script or -c; in a script of several runs the\n"
+    "line says which run of how many (run 2/6) and how far the script is;\n"
     "Ctrl-C stops it at the next step and keeps the signals so far, marked\n"
     "partial.  A run whose signals would exceed maxmem is refused.",
     COMPLETE_NONE,

@@ -43,6 +43,39 @@ static int run_command(gs_ctx *ctx, lex_cmd *c)
     return def->run(ctx, c->argc - 1, c->argv + 1);
 }
 
+static int runs_in(const lex_line *l)
+{
+    int n = 0;
+    for (int i = 0; i < l->ncmd; i++)
+        n += l->cmd[i].argc > 0 && !strcmp(l->cmd[i].argv[0].text, "run");
+    return n;
+}
+
+/* The runs a script holds, so that the progress of each can say which of
+ * how many it is (a sourced file's runs are not counted: its name may come
+ * from a variable; the count is then a lower bound and the line says so). */
+static int runs_in_file(gs_ctx *ctx, FILE *f)
+{
+    long at = ftell(f);
+    if (at < 0)
+        return 0;       /* a pipe: not known */
+    char *line = NULL;
+    size_t cap = 0;
+    int n = 0;
+    while (getline(&line, &cap, f) >= 0) {
+        lex_line l;
+        gs_err e;
+        if (lex_split(line, ctx->args.argc ? &ctx->args : NULL, &l, &e) == GS_OK) {
+            n += runs_in(&l);
+            lex_free(&l);
+        }
+    }
+    free(line);
+    clearerr(f);
+    fseek(f, at, SEEK_SET);
+    return n;
+}
+
 int exec_line(gs_ctx *ctx, const char *line)
 {
     lex_line l;
@@ -52,6 +85,11 @@ int exec_line(gs_ctx *ctx, const char *line)
         exec_report(ctx);
         ctx->failures++;
         return GS_ERR;
+    }
+    /* a -c line: its runs are all there is */
+    if (!ctx->src && !ctx->interactive && ctx->depth == 0 && !ctx->runs_total) {
+        ctx->runs_total = runs_in(&l);
+        ctx->runs_done = 0;
     }
     int rc = GS_OK;
     for (int i = 0; i < l.ncmd && !ctx->quit; i++) {
@@ -76,6 +114,10 @@ int exec_stream(gs_ctx *ctx, FILE *f, const char *name)
     size_t cap = 0;
     int rc = GS_OK, lineno = 0;
     ctx->src = name;
+    if (ctx->depth <= 1 && !ctx->interactive) {
+        ctx->runs_total = runs_in_file(ctx, f);
+        ctx->runs_done = 0;
+    }
     while (!ctx->quit && getline(&line, &cap, f) >= 0) {
         ctx->line = ++lineno;
         if (exec_line(ctx, line) != GS_OK) {
