@@ -196,6 +196,8 @@ static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
     gearbox_modes md;
     if (session_modes(ctx->session, &md, &ctx->err) != GS_OK)
         return GS_ERR;
+    /* a header line per block, as peaks has: the columns and their units */
+    fprintf(ctx->out, "mode i freq_Hz dominant_dof\n");
     for (int i = 0; i < md.n_undamped; i++) {
         if (md.f_undamped[i] == 0)
             fprintf(ctx->out, "mode %d 0 rigid-body\n", i + 1);
@@ -203,6 +205,7 @@ static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
             fprintf(ctx->out, "mode %d %.6g %s\n", i + 1, md.f_undamped[i],
                     gearbox_dof_name(md.dominant[i]));
     }
+    fprintf(ctx->out, "damped i freq_Hz zeta\n");
     for (int i = 0; i < md.n_damped; i++)
         fprintf(ctx->out, "damped %d %.6g %.4g\n", i + 1, md.f_damped[i], md.zeta[i]);
     fprintf(ctx->out, "overdamped %d\n", md.n_overdamped);
@@ -213,12 +216,14 @@ const command_def cmd_modes = {
     "modes", do_modes, "modes",
     "natural frequencies of the linearised model and its damped modes",
     "Undamped natural frequencies and mode shapes of M q'' + K q = 0 with the\n"
-    "mean mesh stiffnesses, one line 'mode <i> <f_Hz> <dominant DOF>' each (the\n"
-    "DOF with the largest share of the mode's kinetic energy; the rigid-body\n"
-    "mode of the torque drive as such); then the damped modes from the\n"
-    "eigenvalues of the first-order state matrix, 'damped <i> <f_Hz> <zeta>'\n"
-    "per oscillatory pair, and the count of overdamped (real) ones.  In drive\n"
-    "speed the motor's angle is held, which removes the rigid-body mode.",
+    "mean mesh stiffnesses: a header 'mode i freq_Hz dominant_dof', then one\n"
+    "line 'mode <i> <f_Hz> <dof>' each (the DOF with the largest share of the\n"
+    "mode's kinetic energy; the rigid-body mode of the torque drive as such).\n"
+    "Then the damped modes from the eigenvalues of the first-order state\n"
+    "matrix: a header 'damped i freq_Hz zeta', one line 'damped <i> <f_Hz>\n"
+    "<zeta>' per oscillatory pair, and 'overdamped <n>', the count of real\n"
+    "eigenvalues.  In drive speed the motor's angle is held, which removes\n"
+    "the rigid-body mode.",
     COMPLETE_NONE,
     1,
     NULL,
