@@ -3,7 +3,7 @@
  *   gearscope                  interactive shell when stdin is a terminal
  *   gearscope FILE.gsc [ARGS]  run a command file, then exit
  *   gearscope -c 'CMD; CMD'    run commands, then exit
- *   gearscope -i FILE.gsc      run a file, then stay interactive
+ *   gearscope -i FILE.gsc [ARGS]  run a file, then stay interactive
  *   ... | gearscope            commands from a pipe: no prompt, no history
  *
  * Exit status: 0 success, 1 a command failed, 2 usage error. */
@@ -22,7 +22,7 @@
 #include <gsl/gsl_errno.h>
 
 static const char usage_text[] =
-    "usage: gearscope [-q] [FILE.gsc [ARGS...] | -c 'CMD; CMD' | -i FILE.gsc | --tui]\n"
+    "usage: gearscope [-q] [FILE.gsc [ARGS...] | -c 'CMD; CMD' | -i FILE.gsc [ARGS...] | --tui]\n"
     "       gearscope --help | --version\n";
 
 static const char help_text[] =
@@ -33,13 +33,14 @@ static const char help_text[] =
     "                            is not a terminal: no prompt, no history)\n"
     "  gearscope FILE.gsc [ARGS] run a command file ($1..$9 are ARGS), then exit\n"
     "  gearscope -c 'CMD; CMD'   run commands, then exit\n"
-    "  gearscope -i FILE.gsc     run a command file, then stay interactive\n"
+    "  gearscope -i FILE.gsc [ARGS]  run a command file, then stay interactive\n"
     "  gearscope --tui           the full-screen dashboard\n"
     "  -q                        no greeting at the prompt\n"
     "  --help, --version         this text; the version\n"
     "\n"
     "Exit status: 0 success, 1 a command failed, 2 usage error.\n"
-    "Inside, 'help' lists the commands; 'man gearscope' has the whole manual.\n";
+    "Inside, 'help' lists the commands.  The whole manual: 'man gearscope' once\n"
+    "installed (make install), 'man -l man/gearscope.1' in the source tree.\n";
 
 static int usage_error(const char *fmt, const char *arg)
 {
@@ -66,10 +67,14 @@ int main(int argc, char **argv)
             if (i + 1 >= argc)
                 return usage_error(!strcmp(a, "-c") ? "-c needs commands, as in -c 'show ecc'"
                                                     : "-i needs a command FILE", "");
-            if (!strcmp(a, "-c"))
+            if (!strcmp(a, "-c")) {
                 commands = argv[++i];
-            else
+            } else {
+                /* the words after the file are its arguments, as for a script */
                 then_interactive = argv[++i];
+                first_arg = i;
+                break;
+            }
         } else if (!strcmp(a, "--tui")) {
             tui = 1;
         } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -118,10 +123,8 @@ int main(int argc, char **argv)
             rc = 2;
             goto done;
         }
-        if (script) {
-            ctx.args.argc = argc - first_arg;
-            ctx.args.argv = argv + first_arg;
-        }
+        ctx.args.argc = argc - first_arg;
+        ctx.args.argv = argv + first_arg;
         ctx.depth = 1;
         exec_stream(&ctx, f, path);
         ctx.depth = 0;
