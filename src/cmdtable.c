@@ -26,7 +26,7 @@ const char *command_suggest(const char *name)
     int bestd = 1000;
     for (int i = 0; command_table[i]; i++) {
         int d = edit_distance(name, command_table[i]->name);
-        if (d < bestd) {
+        if (better_suggestion(name, command_table[i]->name, d, best, bestd)) {
             bestd = d;
             best = command_table[i]->name;
         }

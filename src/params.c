@@ -38,7 +38,7 @@ const char *param_suggest(const char *name)
     int bestd = 1000;
     for (int i = 0; i < P_COUNT; i++) {
         int d = edit_distance(name, table[i].name);
-        if (d < bestd) {
+        if (better_suggestion(name, table[i].name, d, best, bestd)) {
             bestd = d;
             best = table[i].name;
         }

@@ -38,7 +38,24 @@ int close_enough(const char *name, int d)
 {
     int len = (int)strlen(name);
     int limit = len <= 3 ? 1 : len <= 6 ? 2 : 3;
-    return d <= limit;
+    /* a suggestion keeps something of what was typed: '*' is one
+     * substitution away from 'E', and nothing like it */
+    return d <= limit && d < len;
+}
+
+static size_t common_start(const char *a, const char *b)
+{
+    size_t n = 0;
+    while (a[n] && tolower((unsigned char)a[n]) == tolower((unsigned char)b[n]))
+        n++;
+    return n;
+}
+
+int better_suggestion(const char *name, const char *cand, int d, const char *best, int bestd)
+{
+    if (!best || d < bestd)
+        return 1;
+    return d == bestd && common_start(name, cand) > common_start(name, best);
 }
 
 void str_copy(char *dst, const char *src, size_t n)

@@ -10,6 +10,10 @@ int edit_distance(const char *a, const char *b);
 
 /* Is `d` close enough to `name` to be offered as a suggestion? */
 int close_enough(const char *name, int d);
+/* Is cand (d edits from name) a better suggestion than best (bestd, or
+ * NULL)?  Fewer edits, or as few and a longer common start ('ec' gives
+ * 'ecc' rather than 'E'). */
+int better_suggestion(const char *name, const char *cand, int d, const char *best, int bestd);
 
 /* Copy with truncation, always terminated. */
 void str_copy(char *dst, const char *src, size_t n);
