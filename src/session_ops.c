@@ -7,9 +7,49 @@
 
 /* ---- parameters and session files ------------------------------------- */
 
+/* The analyses' default signal must be one there can be: a run's, or one
+ * the session imported (else it would fail only at the next spectrum). */
+static int signal_param_check(const gs_session *s, const gs_params *p, gs_err *e)
+{
+    const char *name = params_text(p, P_SIGNAL);
+    if (signal_find(name) >= 0)
+        return GS_OK;
+    const char *best = NULL;
+    int bestd = 1000;
+    for (size_t i = 0; i < s->imported.ncols; i++) {
+        if (!strcmp(s->imported.names[i], name))
+            return GS_OK;
+        int d = edit_distance(name, s->imported.names[i]);
+        if (better_suggestion(name, s->imported.names[i], d, best, bestd)) {
+            best = s->imported.names[i];
+            bestd = d;
+        }
+    }
+    for (int i = 0; i < S_COUNT; i++) {
+        int d = edit_distance(name, signal_name(i));
+        if (better_suggestion(name, signal_name(i), d, best, bestd)) {
+            best = signal_name(i);
+            bestd = d;
+        }
+    }
+    if (best && close_enough(name, bestd))
+        return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (did you mean "
+                       "'%s'?)", name, best);
+    return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (signals lists "
+                   "them after a run or an import)", name);
+}
+
+/* Everything a session's parameters must satisfy. */
+static int session_params_check(const gs_session *s, const gs_params *p, gs_err *e)
+{
+    if (gearbox_check(p, e) != GS_OK)
+        return GS_ERR;
+    return signal_param_check(s, p, e);
+}
+
 int session_set_params(gs_session *s, const gs_params *next, gs_err *e)
 {
-    if (gearbox_check(next, e) != GS_OK)
+    if (session_params_check(s, next, e) != GS_OK)
         return GS_ERR;
     if (!params_equal(next, &s->params))
         s->modified = 1;
@@ -30,6 +70,9 @@ int session_load_file(gs_session *s, const char *path, gs_err *e)
     gs_params p;
     if (session_load(path, &p, e) != GS_OK)
         return GS_ERR;
+    gs_err why;
+    if (signal_param_check(s, &p, &why) != GS_OK)
+        return gs_fail(e, "%s: %s", path, why.msg);
     s->params = p;
     str_copy(s->path, path, sizeof s->path);
     session_name_from_path(path, s->name, sizeof s->name);
