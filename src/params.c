@@ -153,8 +153,13 @@ static int parse_number(const param_def *d, const char *text, double *si, gs_err
     if (shown < d->min - slack || shown > d->max + slack) {
         char range[96];
         range_phrase(d, range, sizeof range);
-        return gs_fail(e, "%s must be %s, got %g%s%s", d->name, range, shown,
-                       d->unit[0] ? " " : "", d->unit);
+        double x;
+        const char *unit;
+        int bare_ratio = d->kind == Q_RATIO && number_split(text, &x, &unit) == GS_OK && !*unit;
+        return gs_fail(e, "%s must be %s, got %g%s%s%s", d->name, range, shown,
+                       d->unit[0] ? " " : "", d->unit,
+                       bare_ratio && x > 1 ? " (a bare ratio is a fraction, 0.5 is 50 %: write 50% for a "
+                                             "percentage)" : "");
     }
     *si = v;
     return GS_OK;

@@ -119,7 +119,9 @@ int quantity_parse(const char *text, quantity_kind kind,
                        unit_choices(kind), text);
     }
     if (*unit == '\0') {
-        if (display_unit && *display_unit &&
+        /* a bare ratio is a fraction whatever it is shown in: 0.5 is 50 %,
+         * as scipy and MATLAB read an overlap; a percentage carries its % */
+        if (kind != Q_RATIO && display_unit && *display_unit &&
             unit_factor(kind, display_unit, &f) != GS_OK)
             return gs_fail(e, "internal: bad display unit '%s' for %s",
                            display_unit, what);
