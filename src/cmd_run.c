@@ -14,15 +14,28 @@
 #include <time.h>
 #include <unistd.h>
 
-#define PI 3.14159265358979323846
 
-/* Progress on the context's error stream, only on a terminal and only
- * once a run has taken a second; "\r" rewrites one line. */
+/* Progress on the context's error stream when it is a terminal, wherever
+ * the run comes from (the prompt, a script, -c), once a run has taken a
+ * second; "\r" rewrites one line.  In a script of several runs the line
+ * says which run of how many, and how far the script is by its runs. */
 typedef struct progress_state {
     double start;
-    int shown;
+    int shown;              /* the longest line shown, 0: none */
     FILE *to;
+    int run, runs;          /* this is run `run` of `runs` (runs < 2: say nothing of it) */
+    double delay;           /* s of wall time before the first line */
 } progress_state;
+
+/* A run that ends within a second needs no progress line;
+ * GEARSCOPE_PROGRESS_DELAY sets another wait (the tests' 0). */
+static double progress_delay(void)
+{
+    const char *env = getenv("GEARSCOPE_PROGRESS_DELAY");
+    char *end;
+    double d = env && *env ? strtod(env, &end) : 1;
+    return env && *env && !*end && d >= 0 ? d : 1;
+}
 
 static double wall_now(void)
 {
@@ -36,13 +49,26 @@ static void show_progress(void *arg, double t, double duration, const signal_set
     (void)so_far;
     progress_state *p = arg;
     double w = wall_now() - p->start;
-    if (w < 1 || t <= 0)
+    if (w < p->delay || t <= 0)
         return;
     double eta = w * (duration - t) / t;
-    fprintf(p->to, "\rrun: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s   ", 100 * t / duration, t,
-            duration, eta);
+    char line[160];
+    if (p->runs < 2)
+        snprintf(line, sizeof line, "run: %3.0f%%  t = %.3g s of %.3g s  ETA %.0f s", 100 * t / duration, t,
+                 duration, eta);
+    else if (p->run <= p->runs)
+        snprintf(line, sizeof line, "run %d/%d: %3.0f%%  t = %.3g s of %.3g s  %.2gx real time  ETA %.0f s  "
+                 "script %.0f%%", p->run, p->runs, 100 * t / duration, t, duration, t / w, eta,
+                 100 * (p->run - 1 + t / duration) / p->runs);
+    else    /* more runs than the script shows: some come from a sourced file */
+        snprintf(line, sizeof line, "run %d: %3.0f%%  t = %.3g s of %.3g s  %.2gx real time  ETA %.0f s",
+                 p->run, 100 * t / duration, t, duration, t / w, eta);
+    /* pad over a longer line before it, so that nothing of it is left */
+    int n = (int)strlen(line);
+    fprintf(p->to, "\r%s%*s", line, p->shown > n ? p->shown - n : 0, "");
     fflush(p->to);
-    p->shown = 1;
+    if (n > p->shown)
+        p->shown = n;
 }
 
 void run_print_summary(FILE *out, const run_result *res)
@@ -71,17 +97,17 @@ static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
     gs_params p;
     if (session_run_params(ctx->session, &rq, &p, &ctx->err) != GS_OK)
         return GS_ERR;
-    progress_state ps = {wall_now(), 0, ctx->err_out};
+    progress_state ps = {wall_now(), 0, ctx->err_out, ++ctx->runs_done, ctx->runs_total, progress_delay()};
     gs_hooks h = {
         .interrupt = &gs_interrupted,
-        .progress = ctx->interactive && isatty(fileno(ctx->err_out)) ? show_progress : NULL,
+        .progress = isatty(fileno(ctx->err_out)) ? show_progress : NULL,
         .arg = &ps,
     };
     run_result r;
     gs_interrupted = 0;
     int rc = session_run(ctx->session, &p, &h, &r, &ctx->err);
     if (ps.shown)
-        fprintf(ctx->err_out, "\r%60s\r", "");
+        fprintf(ctx->err_out, "\r%*s\r", ps.shown, "");
     if (rc != GS_OK)
         return GS_ERR;
     run_print_summary(ctx->out, &r);
@@ -101,7 +127,9 @@ const command_def cmd_run = {
     "an implicit stepper, and run says which and why.  The summary reads\n"
     "  run: <sim> s simulated, <n> samples at <fs> Hz, <wall> s wall,\n"
     "       <x> x real time, solver <name>, <steps> steps\n"
-    "At a terminal a run longer than a second shows its progress on stderr;\n"
+    "When stderr is a terminal a run longer than a second shows its progress\n"
+    "there, from the prompt, a script or -c; in a script of several runs the\n"
+    "line says which run of how many (run 2/6) and how far the script is;\n"
     "Ctrl-C stops it at the next step and keeps the signals so far, marked\n"
     "partial.  A run whose signals would exceed maxmem is refused.",
     COMPLETE_NONE,
@@ -112,15 +140,10 @@ const command_def cmd_run = {
 static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
                               const char *meaning)
 {
-    double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY;
-    for (size_t k = 0; k < n; k++) {
-        sum += x[k];
-        sq += x[k] * x[k];
-        lo = fmin(lo, x[k]);
-        hi = fmax(hi, x[k]);
-    }
+    signal_stats st;
+    signal_stats_of(x, n, &st);
     fprintf(ctx->out, "%-8s %-6s %14.6g %14.6g %14.6g %14.6g  %s\n", name, unit[0] ? unit : "-",
-            sum / (double)n, sqrt(sq / (double)n), lo, hi, meaning);
+            st.mean, st.rms, st.min, st.max, meaning);
 }
 
 static int do_signals(gs_ctx *ctx, int argc, lex_word *argv)
@@ -170,12 +193,11 @@ static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
 {
     (void)argc;
     (void)argv;
-    gearbox_model m;
     gearbox_modes md;
-    gs_err e;
-    if (gearbox_model_from_session(ctx->session, &m, &e) != GS_OK ||
-        gearbox_compute_modes(&m, &md, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
+    if (session_modes(ctx->session, &md, &ctx->err) != GS_OK)
+        return GS_ERR;
+    /* a header line per block, as peaks has: the columns and their units */
+    fprintf(ctx->out, "mode i freq_Hz dominant_dof\n");
     for (int i = 0; i < md.n_undamped; i++) {
         if (md.f_undamped[i] == 0)
             fprintf(ctx->out, "mode %d 0 rigid-body\n", i + 1);
@@ -183,6 +205,7 @@ static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
             fprintf(ctx->out, "mode %d %.6g %s\n", i + 1, md.f_undamped[i],
                     gearbox_dof_name(md.dominant[i]));
     }
+    fprintf(ctx->out, "damped i freq_Hz zeta\n");
     for (int i = 0; i < md.n_damped; i++)
         fprintf(ctx->out, "damped %d %.6g %.4g\n", i + 1, md.f_damped[i], md.zeta[i]);
     fprintf(ctx->out, "overdamped %d\n", md.n_overdamped);
@@ -193,12 +216,14 @@ const command_def cmd_modes = {
     "modes", do_modes, "modes",
     "natural frequencies of the linearised model and its damped modes",
     "Undamped natural frequencies and mode shapes of M q'' + K q = 0 with the\n"
-    "mean mesh stiffnesses, one line 'mode <i> <f_Hz> <dominant DOF>' each (the\n"
-    "DOF with the largest share of the mode's kinetic energy; the rigid-body\n"
-    "mode of the torque drive as such); then the damped modes from the\n"
-    "eigenvalues of the first-order state matrix, 'damped <i> <f_Hz> <zeta>'\n"
-    "per oscillatory pair, and the count of overdamped (real) ones.  In drive\n"
-    "speed the motor's angle is held, which removes the rigid-body mode.",
+    "mean mesh stiffnesses: a header 'mode i freq_Hz dominant_dof', then one\n"
+    "line 'mode <i> <f_Hz> <dof>' each (the DOF with the largest share of the\n"
+    "mode's kinetic energy; the rigid-body mode of the torque drive as such).\n"
+    "Then the damped modes from the eigenvalues of the first-order state\n"
+    "matrix: a header 'damped i freq_Hz zeta', one line 'damped <i> <f_Hz>\n"
+    "<zeta>' per oscillatory pair, and 'overdamped <n>', the count of real\n"
+    "eigenvalues.  In drive speed the motor's angle is held, which removes\n"
+    "the rigid-body mode.",
     COMPLETE_NONE,
     1,
     NULL,
@@ -279,18 +304,10 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     return GS_OK;
 }
 
-/* The Campbell (interference) table: the damped natural frequencies of the
- * linearised model (they do not depend on speed here: no gyroscopic or
- * speed-dependent terms) beside the excitation lines fr1, fr2, fr3, fm1,
- * fm2 and their harmonics, against the pinion speed. */
 int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_table *out)
 {
     memset(out, 0, sizeof *out);
-    gs_session *s = ctx->session;
-    double lo = 0, hi = 1.5 * params_num(&s->params, P_SPEED);
-    if (!s->params.v[P_RUNUP].off)
-        hi = 1.2 * fmax(s->params.v[P_RUNUP].lo, s->params.v[P_RUNUP].hi);
-    gs_err e;
+    double range[2];
     if (rpm_range) {
         /* LO:HI with the unit on either or both ("0:3000rpm", "0rpm:50Hz") */
         char a[64], b[64];
@@ -298,46 +315,23 @@ int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_t
         const char *unit = rpm_range + strlen(rpm_range);
         while (unit > rpm_range && (isalpha((unsigned char)unit[-1]) || unit[-1] == '/'))
             unit--;
-        double x, y;
+        gs_err e;
         int ok = colon && colon - rpm_range < 60 && strlen(colon + 1) < 60;
         if (ok) {
             snprintf(a, sizeof a, "%.*s", (int)(colon - rpm_range), rpm_range);
             snprintf(b, sizeof b, "%s", colon + 1);
             if (!strpbrk(a, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ") && *unit)
                 strncat(a, unit, sizeof a - strlen(a) - 1);
-            ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &x, &e) == GS_OK &&
-                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &y, &e) == GS_OK && x >= 0 && y > x;
+            ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &range[0], &e) == GS_OK &&
+                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &range[1], &e) == GS_OK && range[0] >= 0 &&
+                 range[1] > range[0];
         }
         if (!ok)
             return cmd_fail(ctx, "%s: rpm= takes LO:HI with 0 <= LO < HI, such as 0:3000rpm, got '%s'", cmd,
                             rpm_range);
-        lo = x;
-        hi = y;
     }
-    gearbox_model m;
-    if (gearbox_model_from_session(s, &m, &e) != GS_OK || gearbox_compute_modes(&m, &out->modes, &e) != GS_OK)
-        return cmd_fail_err(ctx, &e);
-    out->rpm_lo = lo * 60 / (2 * PI);
-    out->rpm_hi = hi * 60 / (2 * PI);
-    out->z[0] = m.z1;
-    out->z[1] = m.z2;
-    out->z[2] = m.z3;
-    out->z[3] = m.z4;
-    return GS_OK;
+    return session_campbell(ctx->session, rpm_range ? range : NULL, out, &ctx->err);
 }
-
-/* The excitation lines at a pinion speed: fr1 fr2 fr3 fm1 2fm1 3fm1 fm2 2fm2 3fm2. */
-void campbell_lines(const campbell_table *c, double rpm, double out[CAMPBELL_LINES])
-{
-    double fr1 = rpm / 60, fr2 = fr1 * c->z[0] / c->z[1], fr3 = fr2 * c->z[2] / c->z[3];
-    double fm1 = c->z[0] * fr1, fm2 = c->z[2] * fr2;
-    double v[CAMPBELL_LINES] = {fr1, fr2, fr3, fm1, 2 * fm1, 3 * fm1, fm2, 2 * fm2, 3 * fm2};
-    memcpy(out, v, sizeof v);
-}
-
-const char *const campbell_line_names[CAMPBELL_LINES] = {
-    "fr1", "fr2", "fr3", "fm1", "2fm1", "3fm1", "fm2", "2fm2", "3fm2",
-};
 
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
 {

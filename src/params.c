@@ -1,6 +1,5 @@
 /* params.c - the parameter table and value parsing (see params.h). */
 #include "params.h"
-#include "gearbox.h"
 #include "strutil.h"
 
 #include <math.h>
@@ -39,7 +38,7 @@ const char *param_suggest(const char *name)
     int bestd = 1000;
     for (int i = 0; i < P_COUNT; i++) {
         int d = edit_distance(name, table[i].name);
-        if (d < bestd) {
+        if (better_suggestion(name, table[i].name, d, best, bestd)) {
             bestd = d;
             best = table[i].name;
         }
@@ -154,8 +153,13 @@ static int parse_number(const param_def *d, const char *text, double *si, gs_err
     if (shown < d->min - slack || shown > d->max + slack) {
         char range[96];
         range_phrase(d, range, sizeof range);
-        return gs_fail(e, "%s must be %s, got %g%s%s", d->name, range, shown,
-                       d->unit[0] ? " " : "", d->unit);
+        double x;
+        const char *unit;
+        int bare_ratio = d->kind == Q_RATIO && number_split(text, &x, &unit) == GS_OK && !*unit;
+        return gs_fail(e, "%s must be %s, got %g%s%s%s", d->name, range, shown,
+                       d->unit[0] ? " " : "", d->unit,
+                       bare_ratio && x > 1 ? " (a bare ratio is a fraction, 0.5 is 50 %: write 50% for a "
+                                             "percentage)" : "");
     }
     *si = v;
     return GS_OK;
@@ -376,8 +380,7 @@ int params_check(const gs_params *p, gs_err *e)
     double fs = params_num(p, P_FS);
     if (duration * fs < 2)
         return gs_fail(e, "duration x fs gives fewer than 2 samples (%g s at %g Hz)", duration, fs);
-    gearbox_geom g;
-    return gearbox_geom_from_params(p, &g, e);
+    return GS_OK;
 }
 
 double params_effective_tout(const gs_params *p)

@@ -7,9 +7,49 @@
 
 /* ---- parameters and session files ------------------------------------- */
 
+/* The analyses' default signal must be one there can be: a run's, or one
+ * the session imported (else it would fail only at the next spectrum). */
+static int signal_param_check(const gs_session *s, const gs_params *p, gs_err *e)
+{
+    const char *name = params_text(p, P_SIGNAL);
+    if (signal_find(name) >= 0)
+        return GS_OK;
+    const char *best = NULL;
+    int bestd = 1000;
+    for (size_t i = 0; i < s->imported.ncols; i++) {
+        if (!strcmp(s->imported.names[i], name))
+            return GS_OK;
+        int d = edit_distance(name, s->imported.names[i]);
+        if (better_suggestion(name, s->imported.names[i], d, best, bestd)) {
+            best = s->imported.names[i];
+            bestd = d;
+        }
+    }
+    for (int i = 0; i < S_COUNT; i++) {
+        int d = edit_distance(name, signal_name(i));
+        if (better_suggestion(name, signal_name(i), d, best, bestd)) {
+            best = signal_name(i);
+            bestd = d;
+        }
+    }
+    if (best && close_enough(name, bestd))
+        return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (did you mean "
+                       "'%s'?)", name, best);
+    return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (signals lists "
+                   "them after a run or an import)", name);
+}
+
+/* Everything a session's parameters must satisfy. */
+static int session_params_check(const gs_session *s, const gs_params *p, gs_err *e)
+{
+    if (gearbox_check(p, e) != GS_OK)
+        return GS_ERR;
+    return signal_param_check(s, p, e);
+}
+
 int session_set_params(gs_session *s, const gs_params *next, gs_err *e)
 {
-    if (params_check(next, e) != GS_OK)
+    if (session_params_check(s, next, e) != GS_OK)
         return GS_ERR;
     if (!params_equal(next, &s->params))
         s->modified = 1;
@@ -30,6 +70,9 @@ int session_load_file(gs_session *s, const char *path, gs_err *e)
     gs_params p;
     if (session_load(path, &p, e) != GS_OK)
         return GS_ERR;
+    gs_err why;
+    if (signal_param_check(s, &p, &why) != GS_OK)
+        return gs_fail(e, "%s: %s", path, why.msg);
     s->params = p;
     str_copy(s->path, path, sizeof s->path);
     session_name_from_path(path, s->name, sizeof s->name);
@@ -79,7 +122,7 @@ int session_run_params(const gs_session *s, const run_request *rq, gs_params *ou
     if (!p.v[P_RUNUP].off && params_int(&p, P_DRIVE) == 0)
         return gs_fail(e, "run: runup is set but drive is torque, which keeps the speed constant "
                        "(set drive speed, or give runup= to run)");
-    if (params_check(&p, &pe) != GS_OK)
+    if (gearbox_check(&p, &pe) != GS_OK)
         return gs_fail(e, "run: %s", pe.msg);
     *out = p;
     return GS_OK;
@@ -95,7 +138,7 @@ int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result
     gs_params saved = s->params;
     s->params = *p;
     gearbox_model m;
-    int rc = gearbox_model_from_session(s, &m, e);
+    int rc = gearbox_model_build(&s->stiffness, &s->params, &m, e);
     s->params = saved;
     if (rc != GS_OK)
         return GS_ERR;
