@@ -57,6 +57,16 @@ const command_def cmd_help = {
     NULL, NULL, NULL,
 };
 
+/* status's line of a computed view ("" when it is not). */
+static void view_describe(const gs_session *s, const view_kind *k, char *buf, size_t n)
+{
+    const view_meta *m = k->meta(&s->views);
+    buf[0] = '\0';
+    if (m->valid)
+        snprintf(buf, n, "%-9s %s of %s over %.6g .. %.6g%s", k->name, m->command, m->signal, m->from, m->to,
+                 view_current(s, m) ? "" : " (of earlier signals: recompute it)");
+}
+
 static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
 {
     (void)argc;

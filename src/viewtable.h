@@ -11,6 +11,9 @@
 
 #include "cmd.h"
 
+#include <stdio.h>
+#include <string.h>
+
 typedef struct plot_job plot_job;   /* cmd_plot.c: one picture being drawn */
 
 typedef struct view_kind {
@@ -25,20 +28,54 @@ typedef struct view_kind {
     const char *plot_option;            /* the one plot option only this kind takes, or NULL */
 } view_kind;
 
-const view_kind *view_kind_find(const char *name);
+/* Plot lists its kinds in the table's order; export lists the model's data
+ * first.  Ends with a NULL name. */
+extern const view_kind view_kinds[];
+
+static inline const view_kind *view_kind_find(const char *name)
+{
+    for (const view_kind *k = view_kinds; k->name; k++)
+        if (!strcmp(k->name, name))
+            return k;
+    return NULL;
+}
 
 /* The i-th kind export writes (the model's data, then the views), or the
- * i-th kind plot draws (the table's order); NULL past the last. */
-const view_kind *export_kind_at(int i);
-const view_kind *plot_kind_at(int i);
-/* The i-th analysis view (status lists them), NULL past the last. */
-const view_kind *view_at(int i);
+ * i-th kind plot draws, or the i-th analysis view; NULL past the last. */
+static inline const view_kind *export_kind_at(int i)
+{
+    for (int pass = 0; pass < 2; pass++)
+        for (const view_kind *k = view_kinds; k->name; k++)
+            if (k->export && (k->meta != NULL) == pass && i-- == 0)
+                return k;
+    return NULL;
+}
+
+static inline const view_kind *plot_kind_at(int i)
+{
+    for (const view_kind *k = view_kinds; k->name; k++)
+        if (k->plot && i-- == 0)
+            return k;
+    return NULL;
+}
+
+static inline const view_kind *view_at(int i)
+{
+    for (const view_kind *k = view_kinds; k->name; k++)
+        if (k->meta && i-- == 0)
+            return k;
+    return NULL;
+}
 
 /* "a, b, c" or "a, b or c": the names of the kinds `at` lists. */
-void view_kinds_list(const view_kind *(*at)(int), const char *last_sep, char *buf, size_t n);
-
-/* status's line of a computed view, without its newline ("" when none). */
-void view_describe(const gs_session *s, const view_kind *k, char *buf, size_t n);
+static inline void view_kinds_list(const view_kind *(*at)(int), const char *last_sep, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; at(i) && used < n; i++)
+        used += (size_t)snprintf(buf + used, n - used, "%s%s", i == 0 ? "" : at(i + 1) ? ", " : last_sep,
+                                 at(i)->name);
+}
 
 /* export's file=PATH request and the view exports' options (cmd_analysis.c). */
 typedef struct export_file_request { opt_text file; } export_file_request;
