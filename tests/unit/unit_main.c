@@ -15,8 +15,9 @@ void test_dynamics(void);
 void test_analysis(void);
 void test_gnuplot(void);
 void test_opts(void);
+void test_views(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_opts, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_opts, test_views, NULL};
 
 int main(void)
 {
