@@ -11,7 +11,7 @@
  * picture can show (min/max per pixel column for signals, the maximum per
  * column for spectra), which keeps every peak and every extreme. */
 #define _POSIX_C_SOURCE 200809L
-#include "viewtable.h"
+#include "plot_job.h"
 #include "gnuplot.h"
 #include "strutil.h"
 
@@ -24,17 +24,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#define PI 3.14159265358979323846
 #define PLOT_TIMEOUT 20.0       /* s: the longest a picture may take gnuplot
                                    (GEARSCOPE_PLOT_TIMEOUT overrides) */
-
-/* plot's options: the same for every kind; signals= orders= ecc= rpm=
- * each belong to one (view_kind.plot_option). */
-typedef struct plot_request {
-    opt_text file, from, to;
-    opt_num db;
-    opt_text size, signals, orders, ecc, rpm;
-} plot_request;
 
 static const opt_def plot_options[] = {
     OPT_TEXT_(plot_request, file, "file", NULL, "<outdir>/<session>-<kind>.png", "the PNG to write"),
@@ -49,24 +40,6 @@ static const opt_def plot_options[] = {
     OPT_END,
 };
 
-typedef struct plot_job {
-    gs_ctx *ctx;
-    const char *kind;
-    const plot_request *rq;
-    const view_meta *m;         /* the view plotted, or NULL */
-    quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
-    int opened;                 /* plot_open started gnuplot: plot_end finishes */
-    char path[1024];            /* the target */
-    char tmp[1100];             /* rendered here, then renamed */
-    int width, height;
-    int db, db_given;
-    double from, to;            /* the x range asked for, or NAN */
-    gp_proc *gp;
-    gs_err e;
-    int own;                    /* e holds a whole message, not the driver's */
-    double started;             /* wall clock, s */
-} plot_job;
-
 static double wall_clock(void)
 {
     struct timespec ts;
@@ -74,9 +47,7 @@ static double wall_clock(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* Fail a plot step with a whole message ("plot time: ..."). */
-static int jfail(plot_job *j, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static int jfail(plot_job *j, const char *fmt, ...)
+int plot_fail(plot_job *j, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -106,11 +77,7 @@ static int png_signature(const char *path)
     return file_has_magic(path, (const char *)sig, sizeof sig);
 }
 
-/* The target path, the output directory made if needed, the file checked,
- * gnuplot started with the terminal set.  Each kind opens its job once its
- * own checks have passed, so that a refused plot makes no directory and
- * starts no gnuplot. */
-static int plot_open(plot_job *j)
+int plot_open(plot_job *j)
 {
     gs_ctx *ctx = j->ctx;
     const plot_request *rq = j->rq;
@@ -183,9 +150,7 @@ static int plot_open(plot_job *j)
     return GS_OK;
 }
 
-/* Send gnuplot text; on failure the job's error holds why. */
-static int gp(plot_job *j, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static int gp(plot_job *j, const char *fmt, ...)
+int plot_gp(plot_job *j, const char *fmt, ...)
 {
     char buf[4096];
     va_list ap;
@@ -197,19 +162,19 @@ static int gp(plot_job *j, const char *fmt, ...)
     return gp_cmd(j->gp, &j->e, "%s", buf);
 }
 
-/* A string for gnuplot, quoted; s must have passed through gp_quote's
- * rules (text from the user or a file) or be our own. */
-static int quoted(plot_job *j, char *buf, size_t n, const char *s)
+/* s must have passed through gp_quote's rules (text from the user or a
+ * file) or be our own. */
+int plot_quote(plot_job *j, char *buf, size_t n, const char *s)
 {
     return gp_quote(buf, n, s, &j->e);
 }
 
-static int set_text(plot_job *j, const char *what, const char *text)
+int plot_set_text(plot_job *j, const char *what, const char *text)
 {
     char q[1200];
-    if (quoted(j, q, sizeof q, text) != GS_OK)
+    if (plot_quote(j, q, sizeof q, text) != GS_OK)
         return GS_ERR;
-    return gp(j, "set %s %s noenhanced\n", what, q);
+    return plot_gp(j, "set %s %s noenhanced\n", what, q);
 }
 
 /* Wait for gnuplot's confirmation, move the picture into place. */
@@ -233,16 +198,14 @@ static int plot_end(plot_job *j, int rc)
     return GS_OK;
 }
 
-static int send_doubles(plot_job *j, const double *v, size_t n)
+int plot_send_doubles(plot_job *j, const double *v, size_t n)
 {
     return gp_write(j->gp, v, n * sizeof *v, &j->e);
 }
 
 /* ---- titles -------------------------------------------------------------- */
 
-/* "paper: ecc 100 um, 1240 rpm, Tin 50 N m" for a run's view (its run's
- * parameters), "paper: imported FILE" for an imported one. */
-static void title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
+void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
 {
     if (m && !m->from_run) {
         const char *base = strrchr(m->origin, '/');
@@ -309,7 +272,7 @@ static int set_yrange_of(plot_job *j, const double *xy, size_t k)
     if (!isfinite(lo))
         lo = -1, hi = 1;
     double pad = hi > lo ? 0.05 * (hi - lo) : (lo != 0 ? 0.1 * fabs(lo) : 1);
-    return gp(j, "set yrange [%.12g:%.12g]\n", lo - pad, hi + pad);
+    return plot_gp(j, "set yrange [%.12g:%.12g]\n", lo - pad, hi + pad);
 }
 
 /* ---- time -------------------------------------------------------------------- */
@@ -319,7 +282,7 @@ int plot_kind_time(plot_job *j)
     gs_session *s = j->ctx->session;
     const char *signals = j->rq->signals.v;
     if (!s->signals.n && !s->imported.ncols)
-        return jfail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
+        return plot_fail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
     if (plot_open(j) != GS_OK)
         return GS_ERR;
     const signal_set *sg = &s->signals;
@@ -331,7 +294,7 @@ int plot_kind_time(plot_job *j)
     int nc = 0, imported = 0;
     for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         if (nc == 8)
-            return jfail(j, "plot time: at most 8 signals in one picture");
+            return plot_fail(j, "plot time: at most 8 signals in one picture");
         int id = signal_find(tok);
         size_t k;
         for (k = 0; k < im->ncols && strcmp(im->names[k], tok); k++)
@@ -346,25 +309,25 @@ int plot_kind_time(plot_job *j)
             names[nc] = signal_name(id);
             units[nc] = signal_unit(id);
         } else if (id > 0) {
-            return jfail(j, "plot time: signal '%s' comes from a run, and there is none yet (run)", tok);
+            return plot_fail(j, "plot time: signal '%s' comes from a run, and there is none yet (run)", tok);
         } else {
-            return jfail(j, "plot time: unknown signal '%s' (signals lists them)", tok);
+            return plot_fail(j, "plot time: unknown signal '%s' (signals lists them)", tok);
         }
         nc++;
     }
     if (nc == 0)
-        return jfail(j, "plot time: signals= names none");
+        return plot_fail(j, "plot time: signals= names none");
     if (imported && nc > 1)
         for (int i = 0; i < nc; i++)
             if ((signal_find(names[i]) >= 0) != (signal_find(names[0]) >= 0))
-                return jfail(j, "plot time: a run's and imported signals have different time axes; "
+                return plot_fail(j, "plot time: a run's and imported signals have different time axes; "
                                 "plot them apart");
     size_t n = imported ? im->n : sg->n;
     double fs = imported ? (im->fs > 0 ? im->fs : 1) : sg->fs, t0 = imported ? 0 : sg->v[S_T][0];
     int per_sample = imported && im->fs <= 0;
     double *t = malloc(n * sizeof *t);
     if (!t)
-        return jfail(j, "plot time: out of memory");
+        return plot_fail(j, "plot time: out of memory");
     for (size_t i = 0; i < n; i++)
         t[i] = t0 + (double)i / fs;
     double a = isnan(j->from) ? t[0] : j->from, b = isnan(j->to) ? t[n - 1] : j->to;
@@ -376,14 +339,14 @@ int plot_kind_time(plot_job *j)
     if (i1 < i0 + 2) {
         double first = t[0], last = t[n - 1];
         free(t);
-        return jfail(j, "plot time: from= and to= hold fewer than 2 samples of %.6g .. %.6g %s", first, last,
+        return plot_fail(j, "plot time: from= and to= hold fewer than 2 samples of %.6g .. %.6g %s", first, last,
                      per_sample ? "samples" : "s");
     }
     size_t cols_px = (size_t)j->width;
     double *buf = malloc(4 * cols_px * sizeof *buf + 4 * sizeof *buf);
     if (!buf) {
         free(t);
-        return jfail(j, "plot time: out of memory");
+        return plot_fail(j, "plot time: out of memory");
     }
     char head[256], title[512];
     view_meta vm;
@@ -391,314 +354,38 @@ int plot_kind_time(plot_job *j)
     vm.from_run = !imported;
     if (imported)
         str_copy(vm.origin, im->path, sizeof vm.origin);
-    title_head(s, &vm, head, sizeof head);
+    plot_title_head(s, &vm, head, sizeof head);
     snprintf(title, sizeof title, "%s | time response, %.6g .. %.6g %s", head, t[i0], t[i1 - 1],
              per_sample ? "samples" : "s");
-    int rc = gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
+    int rc = plot_gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
     for (int c = 0; c < nc && rc == GS_OK; c++) {
         char label[160];
         snprintf(label, sizeof label, "%s [%s]", names[c], units[c][0] ? units[c] : "1");
-        rc = set_text(j, "ylabel", label);
+        rc = plot_set_text(j, "ylabel", label);
         if (rc == GS_OK && c == 0)
-            rc = set_text(j, "title", title);
+            rc = plot_set_text(j, "title", title);
         if (rc == GS_OK && c == nc - 1)
-            rc = set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
+            rc = plot_set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
         if (rc == GS_OK)
-            rc = gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
+            rc = plot_gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
                     c < nc - 1 ? "set format x ''" : "set format x '%g'", t[i0], t[i1 - 1]);
         size_t k = envelope(t, cols[c], i0, i1, cols_px, buf);
         if (rc == GS_OK)
             rc = set_yrange_of(j, buf, k);
         if (rc == GS_OK)
-            rc = gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
+            rc = plot_gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
                     "'#1f4e99' notitle\n", k);
         if (rc == GS_OK)
-            rc = send_doubles(j, buf, 2 * k);
+            rc = plot_send_doubles(j, buf, 2 * k);
         if (rc == GS_OK)
-            rc = gp(j, "unset title\n");
+            rc = plot_gp(j, "unset title\n");
     }
     if (rc == GS_OK)
-        rc = gp(j, "unset multiplot\n");
+        rc = plot_gp(j, "unset multiplot\n");
     free(buf);
     free(t);
     return rc;
 }
-
-/* The bins [*k0, *k1) of an ascending axis inside from= .. to=. */
-static int axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1)
-{
-    double a = isnan(j->from) ? axis[0] : j->from, b = isnan(j->to) ? axis[n - 1] : j->to;
-    *k0 = 0;
-    *k1 = n;
-    while (*k0 < n && axis[*k0] < a)
-        (*k0)++;
-    while (*k1 > *k0 && axis[*k1 - 1] > b)
-        (*k1)--;
-    if (*k1 < *k0 + 2)
-        return jfail(j, "plot %s: from= and to= hold fewer than 2 bins of %.6g .. %.6g %s", j->kind, axis[0],
-                     axis[n - 1], unit);
-    return GS_OK;
-}
-
-/* ---- spectrum -------------------------------------------------------------------- */
-
-static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
-                              const char *xname, const char *xunit, int with_peaks)
-{
-    gs_session *s = j->ctx->session;
-    const analysis_views *v = &s->views;
-    int db = j->db_given ? j->db : m->db;
-    size_t k0, k1;
-    if (axis_range(j, sp->freq, sp->nbins, xunit, &k0, &k1) != GS_OK)
-        return GS_ERR;
-    /* the maximum of each pixel column: every peak stays */
-    size_t cols = (size_t)j->width, n = k1 - k0, pts = n <= 2 * cols ? n : cols;
-    double *buf = malloc(2 * pts * sizeof *buf);
-    if (!buf)
-        return jfail(j, "plot %s: out of memory", j->kind);
-    double top = -INFINITY;
-    for (size_t c = 0; c < pts; c++) {
-        size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
-        for (size_t k = lo; k < hi; k++)
-            if (sp->value[k] > sp->value[best])
-                best = k;
-        double val = display_value(sp->value[best], sp->opts.scale, db, m->ref);
-        buf[2 * c] = sp->freq[best];
-        buf[2 * c + 1] = isfinite(val) ? val : NAN;
-        if (isfinite(val) && val > top)
-            top = val;
-    }
-    char head[256], title[600], ylab[160], unit[96], q[400];
-    title_head(s, m, head, sizeof head);
-    value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
-    snprintf(title, sizeof title, "%s | %s of %s, %.6g .. %.6g %s, %s, bins %.4g %s%s", head, what,
-             m->signal, m->from, m->to, time_unit(m), window_name(sp->opts.window), sp->df, xunit,
-             sp->segments > 1 ? ", averaged" : "");
-    snprintf(ylab, sizeof ylab, "%s [%s]",
-             sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
-             : sp->opts.scale == SCALE_POWER ? "power" : "power spectral density", unit);
-    char xl[64];
-    snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
-    int rc = set_text(j, "title", title);
-    if (rc == GS_OK)
-        rc = set_text(j, "ylabel", ylab);
-    if (rc == GS_OK)
-        rc = set_text(j, "xlabel", xl);
-    if (rc == GS_OK)
-        rc = gp(j, "set xrange [%.12g:%.12g]\n", buf[0], buf[2 * (pts - 1)]);
-    if (rc == GS_OK && db && isfinite(top))
-        rc = gp(j, "set yrange [%.12g:%.12g]\n", top - 100, top + 5);
-    else if (rc == GS_OK)
-        rc = gp(j, "set yrange [0:%.12g]\n", isfinite(top) && top > 0 ? 1.12 * top : 1);
-    /* the labelled peaks of this very spectrum */
-    int labels = 0;
-    if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
-        for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
-            const spectral_peak *p = &v->peaks[i];
-            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)])
-                continue;
-            char text[160];
-            snprintf(text, sizeof text, "%s%s%.5g %s", p->label, p->label[0] ? " " : "", p->freq, xunit);
-            if (quoted(j, q, sizeof q, text) != GS_OK) {
-                rc = GS_ERR;
-                break;
-            }
-            double val = display_value(p->value, sp->opts.scale, db, m->ref);
-            rc = gp(j, "set label %d %s at %.12g,%.12g left offset 0.6,0.4 rotate by 35 front font ',%d' "
-                    "noenhanced point pt 7 ps 0.6 lc rgb '#b2182b'\n", (int)i + 1, q, p->freq, val,
-                    j->width >= 1000 ? 10 : 8);
-            labels++;
-        }
-    }
-    if (rc == GS_OK)
-        rc = gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
-                "'#1f4e99' notitle\n", pts);
-    if (rc == GS_OK)
-        rc = send_doubles(j, buf, 2 * pts);
-    free(buf);
-    (void)labels;
-    return rc;
-}
-
-/* ---- colour maps ------------------------------------------------------------------ */
-
-/* A map onto an even grid of at most `cols` columns in x, each the frame
- * nearest in x (none within half a frame spacing: NaN, shown blank), in
- * the display's values, row-major in y for gnuplot's binary array. */
-static double *regrid(const tf_map *m, size_t cols, size_t j0, size_t j1, double x0, double x1, int db,
-                      double ref, spectrum_scale scale, size_t *nx_out, double *vmax)
-{
-    size_t nx = m->nx < cols ? m->nx : cols, ny = j1 - j0;
-    if (nx < 2)
-        nx = 2;
-    double *g = malloc(nx * ny * sizeof *g);
-    if (!g)
-        return NULL;
-    /* the widest gap between neighbouring frames decides what is "none" */
-    double gap = 0;
-    for (size_t i = 1; i < m->nx; i++)
-        gap = fmax(gap, fabs(m->x[i] - m->x[i - 1]));
-    double spacing = (x1 - x0) / (double)(nx - 1);
-    *vmax = -INFINITY;
-    size_t best = 0;
-    for (size_t c = 0; c < nx; c++) {
-        double x = x0 + spacing * (double)c;
-        double d = INFINITY;
-        for (size_t i = 0; i < m->nx; i++)
-            if (fabs(m->x[i] - x) < d) {
-                d = fabs(m->x[i] - x);
-                best = i;
-            }
-        int none = d > fmax(0.5 * spacing, 0.75 * gap);
-        for (size_t r = 0; r < ny; r++) {
-            double v = none ? NAN : display_value(m->v[best * m->ny + j0 + r], scale, db, ref);
-            g[r * nx + c] = v;
-            if (isfinite(v) && v > *vmax)
-                *vmax = v;
-        }
-    }
-    /* no NaN for gnuplot (it warns, and a warning fails the plot): what
-     * has no value (no frame near, log of 0) shows as the bottom of the
-     * colour range */
-    double vmin = INFINITY;
-    for (size_t i = 0; i < nx * ny; i++)
-        if (isfinite(g[i]) && g[i] < vmin)
-            vmin = g[i];
-    double floor_v = db ? *vmax - 80 : (isfinite(vmin) ? vmin : 0);
-    for (size_t i = 0; i < nx * ny; i++)
-        if (!isfinite(g[i]) || (db && g[i] < floor_v))
-            g[i] = floor_v;
-    if (!isfinite(*vmax))
-        *vmax = floor_v + 1;
-    *nx_out = nx;
-    return g;
-}
-
-static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const char *what, const char *xlabel,
-                    const char *ylabel, const char *yunit, const double *lines, int nlines,
-                    const char *const *line_names)
-{
-    gs_session *s = j->ctx->session;
-    int db = j->db_given ? j->db : 1;     /* colour maps read best in dB */
-    double xlo = INFINITY, xhi = -INFINITY;
-    for (size_t i = 0; i < map->nx; i++) {
-        xlo = fmin(xlo, map->x[i]);
-        xhi = fmax(xhi, map->x[i]);
-    }
-    if (!isnan(j->from))
-        xlo = fmax(xlo, j->from);
-    if (!isnan(j->to))
-        xhi = fmin(xhi, j->to);
-    if (!(xhi > xlo))
-        return jfail(j, "plot %s: from= and to= leave nothing of the map", j->kind);
-    size_t nx, ny = map->ny;
-    double vmax;
-    double *g = regrid(map, (size_t)j->width, 0, ny, xlo, xhi, db, m->ref, map->opts.scale, &nx, &vmax);
-    if (!g)
-        return jfail(j, "plot %s: out of memory", j->kind);
-    char head[256], title[600], unit[96], cb[160];
-    title_head(s, m, head, sizeof head);
-    value_unit(unit, sizeof unit, m->unit, map->opts.scale, db, m->ref, yunit);
-    snprintf(title, sizeof title, "%s | %s of %s, %s window, frames of %zu, bins %.4g %s", head, what,
-             m->signal, window_name(map->opts.window), map->nfft, map->df, yunit);
-    snprintf(cb, sizeof cb, "%s [%s]", map->opts.scale == SCALE_PEAK ? "amplitude (peak)"
-             : map->opts.scale == SCALE_RMS ? "amplitude (rms)" : map->opts.scale == SCALE_POWER ? "power"
-             : "psd", unit);
-    double dx = (xhi - xlo) / (double)(nx - 1), dy = map->y[1] - map->y[0];
-    int rc = set_text(j, "title", title);
-    if (rc == GS_OK)
-        rc = set_text(j, "xlabel", xlabel);
-    if (rc == GS_OK)
-        rc = set_text(j, "ylabel", ylabel);
-    if (rc == GS_OK)
-        rc = set_text(j, "cblabel", cb);
-    if (rc == GS_OK)
-        rc = gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
-                "5 '#fcfdbf')\nset palette maxcolors 48\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
-                "set tics out\n", xlo - 0.5 * dx, xhi + 0.5 * dx, map->y[0], map->y[ny - 1]);
-    if (rc == GS_OK)
-        rc = db ? gp(j, "set cbrange [%.12g:%.12g]\n", vmax - 80, vmax) : gp(j, "set cbrange [*:*]\n");
-    for (int i = 0; i < nlines && rc == GS_OK; i++) {
-        /* order lines: frequency = order x rpm / 60 */
-        double y0 = lines[i] * xlo / 60, y1 = lines[i] * xhi / 60;
-        char q[128];
-        if (quoted(j, q, sizeof q, line_names[i]) != GS_OK) {
-            rc = GS_ERR;
-            break;
-        }
-        double xl = xlo + 0.93 * (xhi - xlo), yl = lines[i] * xl / 60;
-        rc = gp(j, "set arrow %d from %.12g,%.12g to %.12g,%.12g nohead front lc rgb '#ffffff' dt 2 lw 1\n"
-                "set label %d %s at %.12g,%.12g right front tc rgb '#ffffff' offset 0,0.8 noenhanced\n", i + 1,
-                xlo, y0, xhi, y1, i + 1, q, xl, yl);
-    }
-    if (rc == GS_OK)
-        rc = gp(j, "plot '-' binary array=(%zu,%zu) format='%%float64' origin=(%.12g,%.12g) dx=%.12g dy=%.12g "
-                "using 1 with image notitle\n", nx, ny, xlo, map->y[0], dx, dy);
-    if (rc == GS_OK)
-        rc = send_doubles(j, g, nx * ny);
-    free(g);
-    return rc;
-}
-
-/* ---- waterfall ------------------------------------------------------------------------ */
-
-int plot_kind_waterfall(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    gs_session *s = j->ctx->session;
-    const analysis_views *v = &s->views;
-    const view_meta *m = &v->wf_m;
-    const tf_map *w = &v->wf;
-    int db = j->db_given ? j->db : m->db;
-    size_t k0, k1;
-    if (axis_range(j, w->y, w->ny, freq_unit(m), &k0, &k1) != GS_OK)
-        return GS_ERR;
-    /* hidden lines need a grid: every slice on the same columns, each the
-     * maximum of its bins (at most 400 per slice) */
-    size_t n = k1 - k0, pts = n < 400 ? n : 400;
-    double top = -INFINITY;
-    int rc = gp(j, "$wf << EOD\n");
-    for (size_t i = 0; i < w->nx && rc == GS_OK; i++) {
-        for (size_t c = 0; c < pts && rc == GS_OK; c++) {
-            size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
-            for (size_t k = lo; k < hi; k++)
-                if (w->v[i * w->ny + k] > w->v[i * w->ny + best])
-                    best = k;
-            double val = display_value(w->v[i * w->ny + best], w->opts.scale, db, m->ref);
-            if (isfinite(val) && val > top)
-                top = val;
-            rc = gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i], isfinite(val) ? val : -1e300);
-        }
-        if (rc == GS_OK)
-            rc = gp(j, "\n");
-    }
-    if (rc == GS_OK)
-        rc = gp(j, "EOD\n");
-    char head[256], title[600], unit[96], zl[160];
-    title_head(s, m, head, sizeof head);
-    value_unit(unit, sizeof unit, m->unit, w->opts.scale, db, m->ref, freq_unit(m));
-    snprintf(title, sizeof title, "%s | waterfall of %s, %zu slices of %zu, %s window", head, m->signal, w->nx,
-             w->nfft, window_name(w->opts.window));
-    snprintf(zl, sizeof zl, "%s [%s]", w->opts.scale == SCALE_PEAK ? "amplitude" : "value", unit);
-    char xl[64];
-    snprintf(xl, sizeof xl, "frequency [%s]", freq_unit(m));
-    if (rc == GS_OK)
-        rc = set_text(j, "title", title);
-    if (rc == GS_OK)
-        rc = set_text(j, "xlabel", xl);
-    if (rc == GS_OK)
-        rc = set_text(j, "ylabel", v->wf_rpm ? "speed [rpm]" : "time [s]");
-    if (rc == GS_OK)
-        rc = set_text(j, "zlabel", zl);
-    double zlo = db ? top - 80 : 0;
-    if (rc == GS_OK)
-        rc = gp(j, "set hidden3d\nset view 62,28\nset xyplane 0\nset zlabel rotate parallel\n"
-                "set zrange [%.12g:%.12g]\nsplot $wf using 1:2:3 with lines lc rgb '#1f4e99' notitle\n",
-                zlo, isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1);
-    return rc;
-}
-
 /* ---- stiffness and campbell ----------------------------------------------------------------- */
 
 int plot_kind_stiffness(plot_job *j)
@@ -708,22 +395,22 @@ int plot_kind_stiffness(plot_job *j)
     gs_session *s = j->ctx->session;
     stiffness_curves c;
     if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
-        return jfail(j, "%s", j->ctx->err.msg);
+        return plot_fail(j, "%s", j->ctx->err.msg);
     char title[512];
     snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
              "module %.6g mm)", s->name, params_int(&s->params, P_Z1), params_int(&s->params, P_Z2),
              params_num(&s->params, P_MODULE) * 1e3);
-    int rc = set_text(j, "title", title);
+    int rc = plot_set_text(j, "title", title);
     if (rc == GS_OK)
-        rc = set_text(j, "xlabel", "pinion angle [deg]");
+        rc = plot_set_text(j, "xlabel", "pinion angle [deg]");
     if (rc == GS_OK)
-        rc = set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
+        rc = plot_set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
     static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
     char cmd[3072] = "plot ";
     for (int i = 0; i < c.n && rc == GS_OK; i++) {
         char name[64], q[128];
         snprintf(name, sizeof name, "ecc = %.6g um", c.ecc[i] * 1e6);
-        if (quoted(j, q, sizeof q, name) != GS_OK) {
+        if (plot_quote(j, q, sizeof q, name) != GS_OK) {
             rc = GS_ERR;
             break;
         }
@@ -733,16 +420,16 @@ int plot_kind_stiffness(plot_job *j)
                  colours[i % 6], q);
     }
     if (rc == GS_OK)
-        rc = gp(j, "set xrange [0:360]\nset xtics 30\nset key outside bottom center horizontal\n%s", cmd);
+        rc = plot_gp(j, "set xrange [0:360]\nset xtics 30\nset key outside bottom center horizontal\n%s", cmd);
     double *buf = malloc(2 * (size_t)c.rows * sizeof *buf);
     if (!buf && rc == GS_OK)
-        rc = jfail(j, "plot stiffness: out of memory");
+        rc = plot_fail(j, "plot stiffness: out of memory");
     for (int i = 0; i < c.n && rc == GS_OK; i++) {
         for (int r = 0; r < c.rows; r++) {
             buf[2 * r] = c.angle_deg[r];
             buf[2 * r + 1] = c.k1[i][r];
         }
-        rc = send_doubles(j, buf, 2 * (size_t)c.rows);
+        rc = plot_send_doubles(j, buf, 2 * (size_t)c.rows);
     }
     free(buf);
     stiffness_curves_free(&c);
@@ -756,7 +443,7 @@ int plot_kind_campbell(plot_job *j)
     gs_session *s = j->ctx->session;
     campbell_table c;
     if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
-        return jfail(j, "%s", j->ctx->err.msg);
+        return plot_fail(j, "%s", j->ctx->err.msg);
     char title[512];
     snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
              "(drive %s)", s->name, params_int(&s->params, P_DRIVE) ? "speed" : "torque");
@@ -766,11 +453,11 @@ int plot_kind_campbell(plot_job *j)
     for (int i = 0; i < c.modes.n_damped; i++)
         ftop = fmax(ftop, c.modes.f_damped[i]);
     ftop = fmax(1.3 * ftop, 1.05 * top[5]);
-    int rc = set_text(j, "title", title);
+    int rc = plot_set_text(j, "title", title);
     if (rc == GS_OK)
-        rc = set_text(j, "xlabel", "pinion speed [rpm]");
+        rc = plot_set_text(j, "xlabel", "pinion speed [rpm]");
     if (rc == GS_OK)
-        rc = set_text(j, "ylabel", "frequency [Hz]");
+        rc = plot_set_text(j, "ylabel", "frequency [Hz]");
     int nl = CAMPBELL_LINES + c.modes.n_damped;
     char cmd[3072] = "plot ";
     for (int i = 0; i < nl && rc == GS_OK; i++) {
@@ -780,7 +467,7 @@ int plot_kind_campbell(plot_job *j)
         else
             snprintf(name, sizeof name, "mode %.5g Hz (zeta %.3g)", c.modes.f_damped[i - CAMPBELL_LINES],
                      c.modes.zeta[i - CAMPBELL_LINES]);
-        if (quoted(j, q, sizeof q, name) != GS_OK) {
+        if (plot_quote(j, q, sizeof q, name) != GS_OK) {
             rc = GS_ERR;
             break;
         }
@@ -796,7 +483,7 @@ int plot_kind_campbell(plot_job *j)
                  "with lines %s title %s", i ? ", " : "", style, q);
     }
     if (rc == GS_OK)
-        rc = gp(j, "set xrange [%.12g:%.12g]\nset yrange [0:%.12g]\nset key outside right top\n%s", lo, hi,
+        rc = plot_gp(j, "set xrange [%.12g:%.12g]\nset yrange [0:%.12g]\nset key outside right top\n%s", lo, hi,
                 ftop, cmd);
     for (int i = 0; i < nl && rc == GS_OK; i++) {
         double seg[4];
@@ -809,89 +496,10 @@ int plot_kind_campbell(plot_job *j)
             double f = c.modes.f_damped[i - CAMPBELL_LINES];
             seg[0] = lo, seg[1] = f, seg[2] = hi, seg[3] = f;
         }
-        rc = send_doubles(j, seg, 4);
+        rc = plot_send_doubles(j, seg, 4);
     }
     return rc;
 }
-
-/* ---- the views' pictures ------------------------------------------------------------------ */
-
-int plot_kind_spectrum(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), 1);
-}
-
-int plot_kind_orderspectrum(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order", 0);
-}
-
-int plot_kind_stft(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    char xl[32], yl[32];
-    snprintf(xl, sizeof xl, "time [%s]", time_unit(j->m));
-    snprintf(yl, sizeof yl, "frequency [%s]", freq_unit(j->m));
-    return plot_map(j, j->m, &v->stft, "STFT", xl, yl, freq_unit(j->m), NULL, 0, NULL);
-}
-
-int plot_kind_rpmmap(plot_job *j)
-{
-    const gs_session *s = j->ctx->session;
-    const analysis_views *v = &s->views;
-    const view_meta *m = j->m;
-    const char *list_text = j->rq->orders.v;
-    /* the order lines: the meshes of the run's teeth, or orders=LIST */
-    double orders[8];
-    const char *order_names[8];
-    char order_text[8][24];
-    int norders = 0;
-    if (!list_text) {
-        const gs_params *p = m->from_run ? &s->run_params : &s->params;
-        int z1 = params_int(p, P_Z1), z2 = params_int(p, P_Z2), z3 = params_int(p, P_Z3);
-        orders[0] = z1;
-        order_names[0] = "fm1";
-        orders[1] = 2.0 * z1;
-        order_names[1] = "2fm1";
-        orders[2] = (double)z3 * z1 / z2;
-        order_names[2] = "fm2";
-        norders = m->from_run ? 3 : 0;
-    } else if (strcmp(list_text, "none")) {
-        char list[256];
-        str_copy(list, list_text, sizeof list);
-        for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            char *end;
-            double o = strtod(tok, &end);
-            if (*end || !(o > 0) || norders == 8)
-                return jfail(j, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'", list_text);
-            snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
-            order_names[norders] = order_text[norders];
-            orders[norders++] = o;
-        }
-    }
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    return plot_map(j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
-                    "frequency [Hz]", "Hz", orders, norders, order_names);
-}
-
-int plot_kind_ordermap(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
-                    "order", NULL, 0, NULL);
-}
-
 /* ---- the command ------------------------------------------------------------------------------ */
 
 static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)

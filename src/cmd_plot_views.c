@@ -1,0 +1,364 @@
+/* cmd_plot_views.c - the pictures of the analysis views: spectra (line
+ * plots of the maximum per pixel column, the labelled peaks annotated),
+ * colour maps (stft, rpmmap, ordermap) and the waterfall (see cmd_plot.c
+ * for the job they draw in). */
+#define _POSIX_C_SOURCE 200809L
+#include "plot_job.h"
+#include "strutil.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The bins [*k0, *k1) of an ascending axis inside from= .. to=. */
+static int axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1)
+{
+    double a = isnan(j->from) ? axis[0] : j->from, b = isnan(j->to) ? axis[n - 1] : j->to;
+    *k0 = 0;
+    *k1 = n;
+    while (*k0 < n && axis[*k0] < a)
+        (*k0)++;
+    while (*k1 > *k0 && axis[*k1 - 1] > b)
+        (*k1)--;
+    if (*k1 < *k0 + 2)
+        return plot_fail(j, "plot %s: from= and to= hold fewer than 2 bins of %.6g .. %.6g %s", j->kind, axis[0],
+                     axis[n - 1], unit);
+    return GS_OK;
+}
+
+/* ---- spectrum -------------------------------------------------------------------- */
+
+static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                              const char *xname, const char *xunit, int with_peaks)
+{
+    gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    int db = j->db_given ? j->db : m->db;
+    size_t k0, k1;
+    if (axis_range(j, sp->freq, sp->nbins, xunit, &k0, &k1) != GS_OK)
+        return GS_ERR;
+    /* the maximum of each pixel column: every peak stays */
+    size_t cols = (size_t)j->width, n = k1 - k0, pts = n <= 2 * cols ? n : cols;
+    double *buf = malloc(2 * pts * sizeof *buf);
+    if (!buf)
+        return plot_fail(j, "plot %s: out of memory", j->kind);
+    double top = -INFINITY;
+    for (size_t c = 0; c < pts; c++) {
+        size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
+        for (size_t k = lo; k < hi; k++)
+            if (sp->value[k] > sp->value[best])
+                best = k;
+        double val = display_value(sp->value[best], sp->opts.scale, db, m->ref);
+        buf[2 * c] = sp->freq[best];
+        buf[2 * c + 1] = isfinite(val) ? val : NAN;
+        if (isfinite(val) && val > top)
+            top = val;
+    }
+    char head[256], title[600], ylab[160], unit[96], q[400];
+    plot_title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
+    snprintf(title, sizeof title, "%s | %s of %s, %.6g .. %.6g %s, %s, bins %.4g %s%s", head, what,
+             m->signal, m->from, m->to, time_unit(m), window_name(sp->opts.window), sp->df, xunit,
+             sp->segments > 1 ? ", averaged" : "");
+    snprintf(ylab, sizeof ylab, "%s [%s]",
+             sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
+             : sp->opts.scale == SCALE_POWER ? "power" : "power spectral density", unit);
+    char xl[64];
+    snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
+    int rc = plot_set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", ylab);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", xl);
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set xrange [%.12g:%.12g]\n", buf[0], buf[2 * (pts - 1)]);
+    if (rc == GS_OK && db && isfinite(top))
+        rc = plot_gp(j, "set yrange [%.12g:%.12g]\n", top - 100, top + 5);
+    else if (rc == GS_OK)
+        rc = plot_gp(j, "set yrange [0:%.12g]\n", isfinite(top) && top > 0 ? 1.12 * top : 1);
+    /* the labelled peaks of this very spectrum */
+    int labels = 0;
+    if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
+        for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
+            const spectral_peak *p = &v->peaks[i];
+            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)])
+                continue;
+            char text[160];
+            snprintf(text, sizeof text, "%s%s%.5g %s", p->label, p->label[0] ? " " : "", p->freq, xunit);
+            if (plot_quote(j, q, sizeof q, text) != GS_OK) {
+                rc = GS_ERR;
+                break;
+            }
+            double val = display_value(p->value, sp->opts.scale, db, m->ref);
+            rc = plot_gp(j, "set label %d %s at %.12g,%.12g left offset 0.6,0.4 rotate by 35 front font ',%d' "
+                    "noenhanced point pt 7 ps 0.6 lc rgb '#b2182b'\n", (int)i + 1, q, p->freq, val,
+                    j->width >= 1000 ? 10 : 8);
+            labels++;
+        }
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
+                "'#1f4e99' notitle\n", pts);
+    if (rc == GS_OK)
+        rc = plot_send_doubles(j, buf, 2 * pts);
+    free(buf);
+    (void)labels;
+    return rc;
+}
+
+/* ---- colour maps ------------------------------------------------------------------ */
+
+/* A map onto an even grid of at most `cols` columns in x, each the frame
+ * nearest in x (none within half a frame spacing: NaN, shown blank), in
+ * the display's values, row-major in y for gnuplot's binary array. */
+static double *regrid(const tf_map *m, size_t cols, size_t j0, size_t j1, double x0, double x1, int db,
+                      double ref, spectrum_scale scale, size_t *nx_out, double *vmax)
+{
+    size_t nx = m->nx < cols ? m->nx : cols, ny = j1 - j0;
+    if (nx < 2)
+        nx = 2;
+    double *g = malloc(nx * ny * sizeof *g);
+    if (!g)
+        return NULL;
+    /* the widest gap between neighbouring frames decides what is "none" */
+    double gap = 0;
+    for (size_t i = 1; i < m->nx; i++)
+        gap = fmax(gap, fabs(m->x[i] - m->x[i - 1]));
+    double spacing = (x1 - x0) / (double)(nx - 1);
+    *vmax = -INFINITY;
+    size_t best = 0;
+    for (size_t c = 0; c < nx; c++) {
+        double x = x0 + spacing * (double)c;
+        double d = INFINITY;
+        for (size_t i = 0; i < m->nx; i++)
+            if (fabs(m->x[i] - x) < d) {
+                d = fabs(m->x[i] - x);
+                best = i;
+            }
+        int none = d > fmax(0.5 * spacing, 0.75 * gap);
+        for (size_t r = 0; r < ny; r++) {
+            double v = none ? NAN : display_value(m->v[best * m->ny + j0 + r], scale, db, ref);
+            g[r * nx + c] = v;
+            if (isfinite(v) && v > *vmax)
+                *vmax = v;
+        }
+    }
+    /* no NaN for gnuplot (it warns, and a warning fails the plot): what
+     * has no value (no frame near, log of 0) shows as the bottom of the
+     * colour range */
+    double vmin = INFINITY;
+    for (size_t i = 0; i < nx * ny; i++)
+        if (isfinite(g[i]) && g[i] < vmin)
+            vmin = g[i];
+    double floor_v = db ? *vmax - 80 : (isfinite(vmin) ? vmin : 0);
+    for (size_t i = 0; i < nx * ny; i++)
+        if (!isfinite(g[i]) || (db && g[i] < floor_v))
+            g[i] = floor_v;
+    if (!isfinite(*vmax))
+        *vmax = floor_v + 1;
+    *nx_out = nx;
+    return g;
+}
+
+static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const char *what, const char *xlabel,
+                    const char *ylabel, const char *yunit, const double *lines, int nlines,
+                    const char *const *line_names)
+{
+    gs_session *s = j->ctx->session;
+    int db = j->db_given ? j->db : 1;     /* colour maps read best in dB */
+    double xlo = INFINITY, xhi = -INFINITY;
+    for (size_t i = 0; i < map->nx; i++) {
+        xlo = fmin(xlo, map->x[i]);
+        xhi = fmax(xhi, map->x[i]);
+    }
+    if (!isnan(j->from))
+        xlo = fmax(xlo, j->from);
+    if (!isnan(j->to))
+        xhi = fmin(xhi, j->to);
+    if (!(xhi > xlo))
+        return plot_fail(j, "plot %s: from= and to= leave nothing of the map", j->kind);
+    size_t nx, ny = map->ny;
+    double vmax;
+    double *g = regrid(map, (size_t)j->width, 0, ny, xlo, xhi, db, m->ref, map->opts.scale, &nx, &vmax);
+    if (!g)
+        return plot_fail(j, "plot %s: out of memory", j->kind);
+    char head[256], title[600], unit[96], cb[160];
+    plot_title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, map->opts.scale, db, m->ref, yunit);
+    snprintf(title, sizeof title, "%s | %s of %s, %s window, frames of %zu, bins %.4g %s", head, what,
+             m->signal, window_name(map->opts.window), map->nfft, map->df, yunit);
+    snprintf(cb, sizeof cb, "%s [%s]", map->opts.scale == SCALE_PEAK ? "amplitude (peak)"
+             : map->opts.scale == SCALE_RMS ? "amplitude (rms)" : map->opts.scale == SCALE_POWER ? "power"
+             : "psd", unit);
+    double dx = (xhi - xlo) / (double)(nx - 1), dy = map->y[1] - map->y[0];
+    int rc = plot_set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", xlabel);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", ylabel);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "cblabel", cb);
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
+                "5 '#fcfdbf')\nset palette maxcolors 48\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
+                "set tics out\n", xlo - 0.5 * dx, xhi + 0.5 * dx, map->y[0], map->y[ny - 1]);
+    if (rc == GS_OK)
+        rc = db ? plot_gp(j, "set cbrange [%.12g:%.12g]\n", vmax - 80, vmax) : plot_gp(j, "set cbrange [*:*]\n");
+    for (int i = 0; i < nlines && rc == GS_OK; i++) {
+        /* order lines: frequency = order x rpm / 60 */
+        double y0 = lines[i] * xlo / 60, y1 = lines[i] * xhi / 60;
+        char q[128];
+        if (plot_quote(j, q, sizeof q, line_names[i]) != GS_OK) {
+            rc = GS_ERR;
+            break;
+        }
+        double xl = xlo + 0.93 * (xhi - xlo), yl = lines[i] * xl / 60;
+        rc = plot_gp(j, "set arrow %d from %.12g,%.12g to %.12g,%.12g nohead front lc rgb '#ffffff' dt 2 lw 1\n"
+                "set label %d %s at %.12g,%.12g right front tc rgb '#ffffff' offset 0,0.8 noenhanced\n", i + 1,
+                xlo, y0, xhi, y1, i + 1, q, xl, yl);
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "plot '-' binary array=(%zu,%zu) format='%%float64' origin=(%.12g,%.12g) dx=%.12g dy=%.12g "
+                "using 1 with image notitle\n", nx, ny, xlo, map->y[0], dx, dy);
+    if (rc == GS_OK)
+        rc = plot_send_doubles(j, g, nx * ny);
+    free(g);
+    return rc;
+}
+
+/* ---- waterfall ------------------------------------------------------------------------ */
+
+int plot_kind_waterfall(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    const view_meta *m = &v->wf_m;
+    const tf_map *w = &v->wf;
+    int db = j->db_given ? j->db : m->db;
+    size_t k0, k1;
+    if (axis_range(j, w->y, w->ny, freq_unit(m), &k0, &k1) != GS_OK)
+        return GS_ERR;
+    /* hidden lines need a grid: every slice on the same columns, each the
+     * maximum of its bins (at most 400 per slice) */
+    size_t n = k1 - k0, pts = n < 400 ? n : 400;
+    double top = -INFINITY;
+    int rc = plot_gp(j, "$wf << EOD\n");
+    for (size_t i = 0; i < w->nx && rc == GS_OK; i++) {
+        for (size_t c = 0; c < pts && rc == GS_OK; c++) {
+            size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
+            for (size_t k = lo; k < hi; k++)
+                if (w->v[i * w->ny + k] > w->v[i * w->ny + best])
+                    best = k;
+            double val = display_value(w->v[i * w->ny + best], w->opts.scale, db, m->ref);
+            if (isfinite(val) && val > top)
+                top = val;
+            rc = plot_gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i], isfinite(val) ? val : -1e300);
+        }
+        if (rc == GS_OK)
+            rc = plot_gp(j, "\n");
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "EOD\n");
+    char head[256], title[600], unit[96], zl[160];
+    plot_title_head(s, m, head, sizeof head);
+    value_unit(unit, sizeof unit, m->unit, w->opts.scale, db, m->ref, freq_unit(m));
+    snprintf(title, sizeof title, "%s | waterfall of %s, %zu slices of %zu, %s window", head, m->signal, w->nx,
+             w->nfft, window_name(w->opts.window));
+    snprintf(zl, sizeof zl, "%s [%s]", w->opts.scale == SCALE_PEAK ? "amplitude" : "value", unit);
+    char xl[64];
+    snprintf(xl, sizeof xl, "frequency [%s]", freq_unit(m));
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "title", title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", xl);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", v->wf_rpm ? "speed [rpm]" : "time [s]");
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "zlabel", zl);
+    double zlo = db ? top - 80 : 0;
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set hidden3d\nset view 62,28\nset xyplane 0\nset zlabel rotate parallel\n"
+                "set zrange [%.12g:%.12g]\nsplot $wf using 1:2:3 with lines lc rgb '#1f4e99' notitle\n",
+                zlo, isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1);
+    return rc;
+}
+
+/* ---- the views' pictures ------------------------------------------------------------------ */
+
+int plot_kind_spectrum(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), 1);
+}
+
+int plot_kind_orderspectrum(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order", 0);
+}
+
+int plot_kind_stft(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    const analysis_views *v = &j->ctx->session->views;
+    char xl[32], yl[32];
+    snprintf(xl, sizeof xl, "time [%s]", time_unit(j->m));
+    snprintf(yl, sizeof yl, "frequency [%s]", freq_unit(j->m));
+    return plot_map(j, j->m, &v->stft, "STFT", xl, yl, freq_unit(j->m), NULL, 0, NULL);
+}
+
+int plot_kind_rpmmap(plot_job *j)
+{
+    const gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    const view_meta *m = j->m;
+    const char *list_text = j->rq->orders.v;
+    /* the order lines: the meshes of the run's teeth, or orders=LIST */
+    double orders[8];
+    const char *order_names[8];
+    char order_text[8][24];
+    int norders = 0;
+    if (!list_text) {
+        const gs_params *p = m->from_run ? &s->run_params : &s->params;
+        int z1 = params_int(p, P_Z1), z2 = params_int(p, P_Z2), z3 = params_int(p, P_Z3);
+        orders[0] = z1;
+        order_names[0] = "fm1";
+        orders[1] = 2.0 * z1;
+        order_names[1] = "2fm1";
+        orders[2] = (double)z3 * z1 / z2;
+        order_names[2] = "fm2";
+        norders = m->from_run ? 3 : 0;
+    } else if (strcmp(list_text, "none")) {
+        char list[256];
+        str_copy(list, list_text, sizeof list);
+        for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            char *end;
+            double o = strtod(tok, &end);
+            if (*end || !(o > 0) || norders == 8)
+                return plot_fail(j, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'", list_text);
+            snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
+            order_names[norders] = order_text[norders];
+            orders[norders++] = o;
+        }
+    }
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    return plot_map(j, m, &v->rpmmap, v->rpmmap_bins ? "RPM map (bins)" : "RPM map", "pinion speed [rpm]",
+                    "frequency [Hz]", "Hz", orders, norders, order_names);
+}
+
+int plot_kind_ordermap(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    const analysis_views *v = &j->ctx->session->views;
+    return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
+                    "order", NULL, 0, NULL);
+}
