@@ -67,6 +67,11 @@ extern const command_def *const command_table[];   /* NULL-terminated */
 const command_def *command_find(const char *name);
 const char *command_suggest(const char *name);
 
+/* The choices from the i-th on that take the same options after them
+ * (export's view families): *opts (NULL: none), their names "a, b, c";
+ * returns the index after them, 0 past the last. */
+int command_choice_group(const command_def *c, int i, const opt_def **opts, char *names, size_t n);
+
 /* Fail the current command with a message; returns GS_ERR. */
 int cmd_fail(gs_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Fail with a message a module left in e. */

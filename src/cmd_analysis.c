@@ -508,7 +508,7 @@ static const char *value_name(spectrum_scale s, int db)
 }
 
 const opt_def export_file_options[] = {
-    OPT_TEXT_(export_file_request, file, "file", NULL, "required", "the CSV file to write"),
+    OPT_TEXT_(export_file_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
     OPT_END,
 };
 

@@ -5,6 +5,16 @@
 
 #include <string.h>
 
+static void print_options(gs_ctx *ctx, const opt_def *opts)
+{
+    for (const opt_def *o = opts; o->name; o++) {
+        char name[48], line[512];
+        snprintf(name, sizeof name, "%s=", o->name);
+        opts_describe(o, line, sizeof line);
+        fprintf(ctx->out, "  %-10s %s\n", name, line);
+    }
+}
+
 static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
 {
     if (argc == 0) {
@@ -23,13 +33,15 @@ static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
         fprintf(ctx->out, "usage: %s\n  %s\n\n%s\n", c->usage, c->summary, c->details);
         if (c->opts) {
             fprintf(ctx->out, "\noptions:\n");
-            for (const opt_def *o = c->opts; o->name; o++) {
-                char name[48], line[512];
-                snprintf(name, sizeof name, "%s=", o->name);
-                opts_describe(o, line, sizeof line);
-                fprintf(ctx->out, "  %-10s %s\n", name, line);
-            }
+            print_options(ctx, c->opts);
         }
+        const opt_def *opts;
+        char names[512];
+        for (int i = 0; (i = command_choice_group(c, i, &opts, names, sizeof names)) > 0;)
+            if (opts) {
+                fprintf(ctx->out, "\noptions of %s %s:\n", c->name, names);
+                print_options(ctx, opts);
+            }
         return GS_OK;
     }
     int id = param_find(what);

@@ -3,6 +3,7 @@
 #include "strutil.h"
 
 #include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 const command_def *const command_table[] = {
@@ -32,6 +33,19 @@ const char *command_suggest(const char *name)
         }
     }
     return best && close_enough(name, bestd) ? best : NULL;
+}
+
+int command_choice_group(const command_def *c, int i, const opt_def **opts, char *names, size_t n)
+{
+    if (!c->choice_opts || !c->choice(i))
+        return 0;
+    *opts = c->choice_opts(c->choice(i));
+    size_t used = 0;
+    names[0] = '\0';
+    for (int first = i; c->choice(i) && c->choice_opts(c->choice(i)) == *opts; i++)
+        used += (size_t)snprintf(names + used, used < n ? n - used : 0, "%s%s", i > first ? ", " : "",
+                                 c->choice(i));
+    return i;
 }
 
 int cmd_fail(gs_ctx *ctx, const char *fmt, ...)

@@ -32,13 +32,17 @@ void opts_names(const opt_def *opts, char *buf, size_t n)
 
 const char *opts_default_text(const opt_def *o)
 {
-    return o->def ? o->def : o->def_note ? o->def_note : "-";
+    return o->def ? o->def : o->def_note;
 }
 
 void opts_describe(const opt_def *o, char *buf, size_t n)
 {
     const char *help = o->help ? o->help : o->type == OPT_PARAM ? param_def_of(o->param)->help : "";
-    snprintf(buf, n, "%s (default %s)", help, opts_default_text(o));
+    const char *def = opts_default_text(o);
+    if (def)
+        snprintf(buf, n, "%s (default %s)", help, def);
+    else
+        snprintf(buf, n, "%s", help);
 }
 
 /* "time or rpm", "a, b or c" */

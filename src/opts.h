@@ -81,7 +81,8 @@ const opt_def *opts_find(const opt_def *opts, const char *name);
 /* "key1= key2= ...": what the structural messages offer. */
 void opts_names(const opt_def *opts, char *buf, size_t n);
 
-/* The default as help shows it: def, else def_note, else "-". */
+/* The default as help shows it: def, else def_note (NULL: none, as for
+ * a required option). */
 const char *opts_default_text(const opt_def *o);
 
 /* One line of help about o: what it is (a parameter's own help when the

@@ -25,6 +25,27 @@ static void roff(const char *s)
     }
 }
 
+/* An indented list of options, under a heading when one is given. */
+static void options(const char *head, const opt_def *opts)
+{
+    if (!opts)
+        return;
+    printf(".RS\n.sp\n");
+    if (head) {
+        roff(head);
+        printf("\n");
+    }
+    printf(".PD 0\n");
+    for (const opt_def *o = opts; o->name; o++) {
+        char line[512];
+        opts_describe(o, line, sizeof line);
+        printf(".TP 12\n.BI %s= \"\"\n", o->name);
+        roff(line);
+        printf("\n");
+    }
+    printf(".PD\n.RE\n");
+}
+
 static void commands(void)
 {
     for (int i = 0; command_table[i]; i++) {
@@ -36,16 +57,12 @@ static void commands(void)
         printf(".\n");
         roff(c->details);
         printf("\n");
-        if (c->opts) {
-            printf(".RS\n.sp\n.PD 0\n");
-            for (const opt_def *o = c->opts; o->name; o++) {
-                char line[512];
-                opts_describe(o, line, sizeof line);
-                printf(".TP 12\n.BI %s= \"\"\n", o->name);
-                roff(line);
-                printf("\n");
-            }
-            printf(".PD\n.RE\n");
+        options(NULL, c->opts);
+        const opt_def *opts;
+        char names[512], head[600];
+        for (int k = 0; (k = command_choice_group(c, k, &opts, names, sizeof names)) > 0;) {
+            snprintf(head, sizeof head, "after %s %s:", c->name, names);
+            options(head, opts);
         }
     }
 }

@@ -123,6 +123,7 @@ void test_opts(void)
     check_str(names, "name= count= window= span= ref= axis= mode= label=", "opts_names");
     check_str(opts_default_text(opts_find(test_options, "count")), "20", "a literal default is shown");
     check_str(opts_default_text(opts_find(test_options, "name")), "the signal parameter", "a default's note");
+    CHECK_REPORT(opts_default_text(opts_find(test_options, "ref")) != NULL, "a note is a default");
     CHECK_REPORT(opts_find(test_options, "nope") == NULL, "opts_find of an unknown name is NULL");
     opts_describe(opts_find(test_options, "span"), line, sizeof line);
     check_str(line, "a time (default all)", "opts_describe");
