@@ -5,7 +5,8 @@
  * the command line) and the serial of the signals it was computed from:
  * status reports a view of older signals as such, and export and plot
  * refuse it (their provenance and titles name the present run), so it is
- * never passed off as the current one.  Plain data: the commands fill it, views_free frees it. */
+ * never passed off as the current one.  Plain data: the session layer's
+ * view operations fill it (view_ops.h), views_free (views.c) frees it. */
 #ifndef VIEWS_H
 #define VIEWS_H
 
