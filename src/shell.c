@@ -138,6 +138,18 @@ static char **complete(const char *text, int start, int end)
         rl_completion_append_character = '\0';     /* the value follows the '=' */
         return rl_completion_matches(text, candidate_generator);
     }
+    /* after key=, the values of a choice or of the parameter it is read as */
+    if (opts && after_eq && nw >= 2) {
+        char key[64];
+        snprintf(key, sizeof key, "%.*s", (int)strcspn(words[nw - 1], "="), words[nw - 1]);
+        const opt_def *o = opts_find(opts, key);
+        if (o && o->type == OPT_CHOICE)
+            for (const char *const *w = o->choices; *w; w++)
+                add_candidate(*w);
+        else if (o && o->type == OPT_PARAM)
+            add_values(o->param);
+        return ncandidates ? rl_completion_matches(text, candidate_generator) : NULL;
+    }
     switch (c->complete) {
     case COMPLETE_COMMAND:
         if (nw == 1) {
