@@ -4,6 +4,7 @@
 #include "session.h"
 
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 static void expect_refusal(const char *name, const char *text, const char *message)
@@ -34,6 +35,17 @@ void test_params(void)
             bad++, printf("# %s: unknown group %s\n", d->name, d->group);
         if (!d->help[0] || !d->source[0])
             bad++, printf("# %s: no help or source\n", d->name);
+        /* a source that names a document names one a user has: a file of
+         * this repository, not the project's private spec */
+        for (const char *m = strstr(d->source, ".md"); m; m = strstr(m + 1, ".md")) {
+            const char *start = m;
+            while (start > d->source && start[-1] != ' ' && start[-1] != '(')
+                start--;
+            char path[128];
+            snprintf(path, sizeof path, "%.*s.md", (int)(m - start), start);
+            if (access(path, R_OK) != 0)
+                bad++, printf("# %s: its source names %s, which is not in the repository\n", d->name, path);
+        }
     }
     check_int(bad, 0, "every parameter declaration is consistent");
 
