@@ -105,6 +105,10 @@ double display_value(double v, spectrum_scale s, int db, double ref);
 const char *freq_unit(const view_meta *m);
 const char *time_unit(const view_meta *m);
 
+/* The prompt's history file (GEARSCOPE_HISTORY, else ~/.gearscope_history)
+ * into buf; 0 when there is none (history off, or no HOME). */
+int history_file(char *buf, size_t n);
+
 /* run's summary lines, as run prints them (the dashboard's log too). */
 void run_print_summary(FILE *out, const run_result *r);
 
@@ -115,6 +119,6 @@ void show_param_details(gs_ctx *ctx, int id);
 extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
-    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot;
+    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history;
 
 #endif

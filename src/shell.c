@@ -165,16 +165,7 @@ static char history_path[4096];
 
 static void history_open(void)
 {
-    const char *env = getenv("GEARSCOPE_HISTORY");
-    if (env) {
-        str_copy(history_path, env, sizeof history_path);
-    } else {
-        const char *home = getenv("HOME");
-        if (!home || !*home)
-            return;
-        snprintf(history_path, sizeof history_path, "%s/.gearscope_history", home);
-    }
-    if (!history_path[0])
+    if (!history_file(history_path, sizeof history_path))
         return;
     stifle_history(HISTORY_LINES);
     read_history(history_path);
