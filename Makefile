@@ -80,11 +80,12 @@ bench: deps
 	@sh bench/run.sh
 
 install: all
-	install -d $(BINDIR) $(MANDIR) $(DATADIR)/sessions $(DATADIR)/commands
+	install -d $(BINDIR) $(MANDIR) $(DATADIR)/sessions $(DATADIR)/commands $(DATADIR)/examples
 	install -m 755 gearscope $(BINDIR)/gearscope
 	install -m 644 man/gearscope.1 $(MANDIR)/gearscope.1
 	install -m 644 sessions/*.gss $(DATADIR)/sessions/
 	install -m 644 commands/*.gsc $(DATADIR)/commands/
+	install -m 644 examples/*.csv examples/README.md $(DATADIR)/examples/
 
 uninstall:
 	rm -f $(BINDIR)/gearscope $(MANDIR)/gearscope.1
