@@ -22,7 +22,7 @@ LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.c=$(B)/unit/%.o)
 
-.PHONY: all check demo bench gallery install uninstall clean deps
+.PHONY: all check demo bench gallery readme install uninstall clean deps
 all: gearscope man/gearscope.1
 
 deps:
@@ -70,6 +70,11 @@ check: deps
 demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh tools/demo.sh
+
+# The README's tour, rewritten from a real run at the prompt
+# (tests/readme.exp checks it on every make check).
+readme: all
+	@d=$$(mktemp -d) && GS_TMP=$$d expect -f tests/readme.exp write; rc=$$?; rm -rf "$$d"; exit $$rc
 
 gallery: deps
 	@$(MAKE) --no-print-directory all

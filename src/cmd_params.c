@@ -16,18 +16,46 @@ static void shown_value(const gs_params *p, int id, char *buf, size_t n)
     }
 }
 
-static void show_one_line(gs_ctx *ctx, int id)
+/* Column widths of a listing: wide enough for every row of the groups it
+ * shows (a long path or range only widens its own row past the cap). */
+typedef struct show_widths {
+    int name, value, range;
+} show_widths;
+
+#define SHOW_VALUE_MAX 24
+#define SHOW_RANGE_MAX 40
+
+static void show_row_texts(const gs_params *p, int id, char *value, size_t nv, char *range, size_t nr)
+{
+    shown_value(p, id, value, nv);
+    param_format_range(id, range, nr);
+}
+
+static void widen_for_group(const gs_params *p, const char *group, show_widths *w)
+{
+    for (int i = 0; i < P_COUNT; i++) {
+        if (strcmp(param_def_of(i)->group, group) != 0)
+            continue;
+        char value[PARAM_TEXT_MAX + 32], range[96];
+        show_row_texts(p, i, value, sizeof value, range, sizeof range);
+        int nn = (int)strlen(param_def_of(i)->name), nv = (int)strlen(value), nr = (int)strlen(range);
+        w->name = nn > w->name ? nn : w->name;
+        w->value = nv > w->value && nv <= SHOW_VALUE_MAX ? nv : w->value;
+        w->range = nr > w->range && nr <= SHOW_RANGE_MAX ? nr : w->range;
+    }
+}
+
+static void show_one_line(gs_ctx *ctx, int id, const show_widths *w)
 {
     const gs_params *p = &ctx->session->params;
     const param_def *d = param_def_of(id);
     char value[PARAM_TEXT_MAX + 32], range[96];
     param_value def;
     param_default(id, &def);
-    shown_value(p, id, value, sizeof value);
-    param_format_range(id, range, sizeof range);
+    show_row_texts(p, id, value, sizeof value, range, sizeof range);
     int changed = !param_equal(id, &p->v[id], &def);
-    fprintf(ctx->out, "  %-12s = %-18s %c %-30s %s\n", d->name, value, changed ? '*' : ' ',
-            range, d->source);
+    fprintf(ctx->out, "  %-*s = %-*s %c %-*s  %s\n", w->name, d->name, w->value, value, changed ? '*' : ' ',
+            w->range, range, d->source);
 }
 
 void show_param_details(gs_ctx *ctx, int id)
@@ -46,12 +74,12 @@ void show_param_details(gs_ctx *ctx, int id)
     fprintf(ctx->out, "  source: %s\n", d->source);
 }
 
-static void show_group(gs_ctx *ctx, const char *group)
+static void show_group(gs_ctx *ctx, const char *group, const show_widths *w)
 {
     fprintf(ctx->out, "%s\n", group);
     for (int i = 0; i < P_COUNT; i++)
         if (strcmp(param_def_of(i)->group, group) == 0)
-            show_one_line(ctx, i);
+            show_one_line(ctx, i, w);
 }
 
 static int not_a_name(gs_ctx *ctx, const char *what)
@@ -69,18 +97,25 @@ static int do_show(gs_ctx *ctx, int argc, lex_word *argv)
     for (int i = 0; i < argc; i++)
         if (param_find(argv[i].text) < 0 && !param_is_group(argv[i].text))
             return not_a_name(ctx, argv[i].text);
+    const gs_params *p = &ctx->session->params;
+    show_widths w = {0, 0, 0};
     if (argc == 0) {
         for (int g = 0; groups[g]; g++)
-            show_group(ctx, groups[g]);
+            widen_for_group(p, groups[g], &w);
+        for (int g = 0; groups[g]; g++)
+            show_group(ctx, groups[g], &w);
         fprintf(ctx->out, "(* differs from the default; help NAME describes a parameter)\n");
         return GS_OK;
     }
+    for (int i = 0; i < argc; i++)
+        if (param_find(argv[i].text) < 0)
+            widen_for_group(p, argv[i].text, &w);
     for (int i = 0; i < argc; i++) {
         int id = param_find(argv[i].text);
         if (id >= 0)
             show_param_details(ctx, id);
         else
-            show_group(ctx, argv[i].text);
+            show_group(ctx, argv[i].text, &w);
     }
     return GS_OK;
 }

@@ -130,12 +130,21 @@ void params_defaults(gs_params *p)
         param_default(i, &p->v[i]);
 }
 
+/* A range's bound as short as %g gives it, unless %g would round it
+ * (16777216 is not 1.67772e+07). */
+static void format_bound(double v, char *buf, size_t n)
+{
+    snprintf(buf, n, "%g", v);
+    if (strtod(buf, NULL) != v)
+        snprintf(buf, n, "%.15g", v);
+}
+
 /* "between 0 and 500 um" */
 static void range_phrase(const param_def *d, char *buf, size_t n)
 {
     char lo[32], hi[32];
-    snprintf(lo, sizeof lo, "%g", d->min);
-    snprintf(hi, sizeof hi, "%g", d->max);
+    format_bound(d->min, lo, sizeof lo);
+    format_bound(d->max, hi, sizeof hi);
     snprintf(buf, n, "between %s and %s%s%s", lo, hi, d->unit[0] ? " " : "", d->unit);
 }
 
@@ -344,8 +353,8 @@ void param_format_range(param_id id, char *buf, size_t n)
         break;
     }
     char lo[32], hi[32];
-    snprintf(lo, sizeof lo, "%g", d->min);
-    snprintf(hi, sizeof hi, "%g", d->max);
+    format_bound(d->min, lo, sizeof lo);
+    format_bound(d->max, hi, sizeof hi);
     snprintf(buf, n, "%s%s .. %s%s%s%s", d->type == T_AUTO ? "auto or " : "",
              lo, hi, d->unit[0] ? " " : "", d->unit, d->type == T_RANGE ? ", LO:HI or off" : "");
 }

@@ -94,7 +94,12 @@ proc gs_say {line} {
         eof { return "<eof>" }
     }
     expect {
-        -re "(.*)gearscope> $" { return "$line\n[string map {"\r" ""} $expect_out(1,string)]" }
+        -re "(.*)gearscope> $" {
+            # (expect's gate-keeper fills 1,string with the prompt itself
+            # when nothing came before it: a command that printed nothing)
+            if {$expect_out(0,string) eq "gearscope> "} { return "$line\n" }
+            return "$line\n[string map {"\r" ""} $expect_out(1,string)]"
+        }
         timeout { return "<timeout>" }
         eof { return "<eof>" }
     }
