@@ -22,7 +22,7 @@ LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.c=$(B)/unit/%.o)
 
-.PHONY: all check demo bench gallery install uninstall clean deps
+.PHONY: all check demo bench gallery readme install uninstall clean deps
 all: gearscope man/gearscope.1
 
 deps:
@@ -71,6 +71,11 @@ demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh tools/demo.sh
 
+# The README's tour, rewritten from a real run at the prompt
+# (tests/readme.exp checks it on every make check).
+readme: all
+	@d=$$(mktemp -d) && GS_TMP=$$d expect -f tests/readme.exp write; rc=$$?; rm -rf "$$d"; exit $$rc
+
 gallery: deps
 	@$(MAKE) --no-print-directory all
 	@sh tools/gallery.sh
@@ -80,11 +85,12 @@ bench: deps
 	@sh bench/run.sh
 
 install: all
-	install -d $(BINDIR) $(MANDIR) $(DATADIR)/sessions $(DATADIR)/commands
+	install -d $(BINDIR) $(MANDIR) $(DATADIR)/sessions $(DATADIR)/commands $(DATADIR)/examples
 	install -m 755 gearscope $(BINDIR)/gearscope
 	install -m 644 man/gearscope.1 $(MANDIR)/gearscope.1
 	install -m 644 sessions/*.gss $(DATADIR)/sessions/
 	install -m 644 commands/*.gsc $(DATADIR)/commands/
+	install -m 644 examples/*.csv examples/README.md $(DATADIR)/examples/
 
 uninstall:
 	rm -f $(BINDIR)/gearscope $(MANDIR)/gearscope.1
