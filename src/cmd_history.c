@@ -85,5 +85,5 @@ const command_def cmd_history = {
     "sessions too.  Up and Down at the prompt recall them; Ctrl-R searches.",
     COMPLETE_NONE,
     0,
-    NULL,
+    NULL, NULL, NULL,
 };
