@@ -14,8 +14,9 @@ void test_literature(void);
 void test_dynamics(void);
 void test_analysis(void);
 void test_gnuplot(void);
+void test_tui_plot(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, NULL};
 
 int main(void)
 {
