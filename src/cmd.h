@@ -37,6 +37,9 @@ typedef struct gs_ctx {
     lex_args args;          /* script arguments ($0..$9) */
     int quit;               /* quit was asked */
     int quit_warned;        /* unsaved changes were pointed out once */
+    int want_tui;           /* tui was asked: the shell opens the dashboard after the line */
+    int in_tui;             /* the dashboard owns the terminal */
+    int terminated;         /* SIGTERM or SIGHUP ended the dashboard: leave with status 1 */
     int failures;           /* commands that failed so far */
     gs_err err;             /* message of the failing command */
 } gs_ctx;
@@ -131,6 +134,6 @@ void show_param_details(gs_ctx *ctx, int id);
 extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
-    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot;
+    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_tui;
 
 #endif

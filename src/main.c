@@ -11,6 +11,7 @@
 #include "exec.h"
 #include "analysis.h"
 #include "shell.h"
+#include "tui.h"
 
 #include <errno.h>
 #include <locale.h>
@@ -95,9 +96,11 @@ int main(int argc, char **argv)
     if ((commands != NULL) + (then_interactive != NULL) + (script != NULL) + tui > 1)
         return usage_error("-c, -i, --tui and a script FILE%s exclude each other", "");
     if (tui) {
-        fprintf(stderr, "gearscope: the dashboard (--tui) is not built yet; "
-                        "use the shell\n");
-        return 1;
+        char why[256];
+        if (tui_check_terminal(why, sizeof why) != 0) {
+            fprintf(stderr, "gearscope: %s\n", why);
+            return 1;
+        }
     }
 
     gs_session session;
@@ -110,6 +113,13 @@ int main(int argc, char **argv)
     gs_catch_sigint();
 
     int rc = 0;
+    if (tui) {
+        ctx.interactive = 1;
+        int r = tui_run(&ctx, 0);
+        session_free(&session);
+        analysis_cleanup();
+        return r == TUI_LEFT ? 0 : 1;
+    }
     if (script || then_interactive) {
         const char *path = script ? script : then_interactive;
         FILE *f = fopen(path, "r");
@@ -139,7 +149,7 @@ int main(int argc, char **argv)
         shell_run(&ctx, quiet);
         session_free(&session);
         analysis_cleanup();
-        return 0;
+        return ctx.terminated ? 1 : 0;
     }
     exec_stream(&ctx, stdin, "<stdin>");
 done:

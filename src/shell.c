@@ -3,6 +3,7 @@
 #include "shell.h"
 #include "exec.h"
 #include "strutil.h"
+#include "tui.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -223,6 +224,19 @@ static void on_line(char *line)
         exec_line(shell_ctx, line);
         free(line);
     }
+    if (shell_ctx->want_tui && !shell_ctx->quit) {
+        /* the dashboard owns the terminal until it returns; readline's
+         * handler is out (removed above), the prompt comes back after */
+        shell_ctx->want_tui = 0;
+        int r = tui_run(shell_ctx, 1);
+        if (r == TUI_FAILED)
+            shell_ctx->failures++;
+        if (r == TUI_TERMINATED) {
+            shell_ctx->terminated = 1;
+            shell_ctx->quit = 1;
+        }
+    }
+    shell_ctx->want_tui = 0;
     gs_interrupted = 0;
     sigset_t block;
     sigemptyset(&block);
