@@ -882,8 +882,8 @@ int tui_run(gs_ctx *ctx, int from_shell)
     fflush(stdout);
     if (tui_log_capture_stderr(&t->log) == 0)
         crash_fd2 = t->log.fd2_saved;
-    say(t, LOG_INFO, "gearscope %s dashboard, session '%s': ? lists the keys, : runs any command, q %s",
-        GS_VERSION, t->s->name, from_shell ? "returns to the shell" : "quits");
+    say(t, LOG_INFO, "gearscope %s dashboard, session '%s': ? keys, : command, q %s", GS_VERSION,
+        t->s->name, from_shell ? "back to the shell" : "quits");
 
     loop(t);
 

@@ -132,20 +132,41 @@ static void fill(int y, int x, int w, attr_t a)
         put_wch(y, x + i, L' ', a);
 }
 
+/* Line drawing: Unicode box characters in UTF-8 (what tmux and every
+ * UTF-8 terminal show alike), the terminal's alternate character set
+ * otherwise (a VT100, the Linux console). */
+enum { B_UL, B_UR, B_LL, B_LR, B_H, B_V, B_LT, B_RT };
+
+static void bline(const tui_state *t, int y, int x, int which, int n, attr_t a)
+{
+    static const wchar_t uni[] = {0x250c, 0x2510, 0x2514, 0x2518, 0x2500, 0x2502, 0x251c, 0x2524};
+    for (int i = 0; i < n; i++) {
+        int yy = which == B_V ? y + i : y, xx = which == B_V ? x : x + i;
+        if (t->utf8) {
+            cchar_t cc;
+            wchar_t w[2] = {uni[which], 0};
+            setcchar(&cc, w, a, 0, NULL);
+            mvadd_wch(yy, xx, &cc);
+        } else {
+            chtype acs[] = {ACS_ULCORNER, ACS_URCORNER, ACS_LLCORNER, ACS_LRCORNER,
+                            ACS_HLINE, ACS_VLINE, ACS_LTEE, ACS_RTEE};
+            mvaddch(yy, xx, acs[which] | a);
+        }
+    }
+}
+
 /* A box with its title in the top border; the focused pane's is bold. */
 static void frame(const tui_state *t, rect r, const char *title, int focused)
 {
     attr_t a = colour(t, C_BORDER) | (focused ? A_BOLD : 0);
-    attr_set(a, 0, NULL);
-    mvaddch(r.y, r.x, ACS_ULCORNER);
-    mvhline(r.y, r.x + 1, ACS_HLINE, r.w - 2);
-    mvaddch(r.y, r.x + r.w - 1, ACS_URCORNER);
-    mvvline(r.y + 1, r.x, ACS_VLINE, r.h - 2);
-    mvvline(r.y + 1, r.x + r.w - 1, ACS_VLINE, r.h - 2);
-    mvaddch(r.y + r.h - 1, r.x, ACS_LLCORNER);
-    mvhline(r.y + r.h - 1, r.x + 1, ACS_HLINE, r.w - 2);
-    mvaddch(r.y + r.h - 1, r.x + r.w - 1, ACS_LRCORNER);
-    attr_set(A_NORMAL, 0, NULL);
+    bline(t, r.y, r.x, B_UL, 1, a);
+    bline(t, r.y, r.x + 1, B_H, r.w - 2, a);
+    bline(t, r.y, r.x + r.w - 1, B_UR, 1, a);
+    bline(t, r.y + 1, r.x, B_V, r.h - 2, a);
+    bline(t, r.y + 1, r.x + r.w - 1, B_V, r.h - 2, a);
+    bline(t, r.y + r.h - 1, r.x, B_LL, 1, a);
+    bline(t, r.y + r.h - 1, r.x + 1, B_H, r.w - 2, a);
+    bline(t, r.y + r.h - 1, r.x + r.w - 1, B_LR, 1, a);
     if (title && r.w > 6) {
         char buf[512];
         snprintf(buf, sizeof buf, " %s ", title);
@@ -395,7 +416,7 @@ static void draw_time(tui_state *t, rect r, rect in)
     if (!tui_view_span(t, VIEW_TIME, &lo, &hi)) {
         snprintf(title, sizeof title, "%s against time", name);
         frame(t, r, title, t->focus == FOCUS_PLOT);
-        centred(t, in, "no signals yet: r runs the model (: opens a command line)");
+        centred(t, in, "no signals yet: r runs the model");
         return;
     }
     if (t->zoom[VIEW_TIME][1] > t->zoom[VIEW_TIME][0]) {
@@ -466,11 +487,9 @@ static void draw_spectrum(tui_state *t, rect r, rect in)
     if (!table_rows)
         return;
     int ty = pr.y + pr.h;
-    attr_set(colour(t, C_BORDER), 0, NULL);
-    mvaddch(ty, r.x, ACS_LTEE);
-    mvhline(ty, r.x + 1, ACS_HLINE, r.w - 2);
-    mvaddch(ty, r.x + r.w - 1, ACS_RTEE);
-    attr_set(A_NORMAL, 0, NULL);
+    bline(t, ty, r.x, B_LT, 1, colour(t, C_BORDER));
+    bline(t, ty, r.x + 1, B_H, r.w - 2, colour(t, C_BORDER));
+    bline(t, ty, r.x + r.w - 1, B_RT, 1, colour(t, C_BORDER));
     put(ty, r.x + 2, r.w - 4, " peaks ", colour(t, C_BORDER));
     size_t k = 0;
     for (int row = 0; row < table_rows && k < v->npeaks; row++) {
@@ -583,7 +602,7 @@ static void draw_status(tui_state *t, rect r)
             }
         if (nst > 4)
             strncat(stale, " ...", sizeof stale - strlen(stale) - 1);
-        snprintf(run, sizeof run, "run: %s%s, %zu samples over %.4g .. %.4g s", nst ? "stale" : "current",
+        snprintf(run, sizeof run, "run: %s%s, %zu samples, %.4g .. %.4g s", nst ? "stale" : "current",
                  s->signals.partial ? " (partial)" : "", s->signals.n, s->signals.v[S_T][0],
                  s->signals.v[S_T][s->signals.n - 1]);
         if (nst) {
@@ -596,7 +615,7 @@ static void draw_status(tui_state *t, rect r)
     if (!m->valid)
         snprintf(spec, sizeof spec, "spectrum: none");
     else
-        snprintf(spec, sizeof spec, "spectrum: %s of %s, %zu peaks", view_current(s, m) ? "current" : "of earlier signals",
+        snprintf(spec, sizeof spec, "spectrum: %s, %s, %zu peaks", view_current(s, m) ? "current" : "of earlier signals",
                  m->signal, s->views.npeaks);
     snprintf(buf, sizeof buf, " %s | %s%s", run, spec, stale);
     put(r.y, r.x, r.w, buf, A_REVERSE);

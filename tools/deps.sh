@@ -3,11 +3,12 @@
 # Does nothing when every package is present; otherwise installs the missing
 # ones with apt-get, as root or through sudo, and fails with a clear message
 # when it cannot.  python3-numpy/scipy run the Python twin of the dynamic
-# model, which make check uses as an independent reference.
+# model, which make check uses as an independent reference; tmux drives the
+# dashboard in its tests (tests/tui.exp).
 set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
-      gnuplot-nox expect man-db groff-base python3-numpy python3-scipy bc"
+      gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc"
 
 missing=""
 for p in $pkgs; do
