@@ -1,8 +1,10 @@
 /* mkman.c - writes man/gearscope.1 from man/gearscope.1.in, filling in the
  * COMMANDS and PARAMETERS sections from the command table and the parameter
- * registry, so the manual cannot fall out of step with the program.
+ * registry, and the DASHBOARD keys from the dashboard's key table, so the
+ * manual cannot fall out of step with the program.
  * Usage: mkman VERSION < gearscope.1.in > gearscope.1 */
 #include "cmd.h"
+#include "tui_keys.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -63,6 +65,19 @@ static void parameters(void)
     }
 }
 
+static void dashboard_keys(void)
+{
+    for (int i = 0; tui_keys[i].code; i++) {
+        if (!tui_keys[i].name)
+            continue;       /* another key of the entry above, named with it */
+        printf(".TP\n.B ");
+        roff(tui_keys[i].name);
+        printf("\n");
+        roff(tui_keys[i].help);
+        printf(".\n");
+    }
+}
+
 int main(int argc, char **argv)
 {
     const char *version = argc > 1 ? argv[1] : GS_VERSION;
@@ -72,6 +87,8 @@ int main(int argc, char **argv)
             commands();
         else if (!strcmp(line, "@PARAMETERS@\n"))
             parameters();
+        else if (!strcmp(line, "@DASHBOARD@\n"))
+            dashboard_keys();
         else {
             char *at = strstr(line, "@VERSION@");
             if (at) {
