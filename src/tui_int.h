@@ -5,6 +5,7 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <wchar.h>
 
 #include "tui.h"
 #include "tui_edit.h"
@@ -72,6 +73,22 @@ typedef struct tui_state {
     tp_grid grid;
     int quit;
 } tui_state;
+
+/* tui.c: the self-pipe that wakes the main loop (async-signal-safe), and
+ * what the signal handlers must know of a run */
+void tui_wake(void);
+extern volatile sig_atomic_t tui_run_active, tui_worker_done;
+
+/* tui_act.c */
+void tui_say(tui_state *t, int cls, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* run a command line as the shell does, echoed in the log */
+int tui_run_line(tui_state *t, const char *line);
+/* join a finished run (cancel: stop it first) and log its summary */
+void tui_run_finish(tui_state *t, int cancel);
+void tui_run_poll(tui_state *t);
+void tui_rows_build(tui_state *t);
+void tui_select_param(tui_state *t, int id);
+void tui_on_key(tui_state *t, int is_key, wint_t k);
 
 /* tui_draw.c */
 void tui_draw(tui_state *t);
