@@ -229,6 +229,7 @@ static void on_line(char *line)
          * handler is out (removed above), the prompt comes back after */
         shell_ctx->want_tui = 0;
         int r = tui_run(shell_ctx, 1);
+        rl_reset_screen_size();     /* the window may have changed meanwhile */
         if (r == TUI_FAILED)
             shell_ctx->failures++;
         if (r == TUI_TERMINATED) {

@@ -21,6 +21,7 @@
 #include <langinfo.h>
 #include <math.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <term.h>
@@ -99,6 +100,20 @@ static void on_sigint(int sig)
     errno = e;
 }
 
+/* Our own SIGWINCH: curses installs its handler only once per process
+ * and only where there is none, which under the shell (readline has one)
+ * it is not; the loop asks the terminal its size and tells curses. */
+static volatile sig_atomic_t got_winch;
+
+static void on_winch(int sig)
+{
+    (void)sig;
+    got_winch = 1;
+    int e = errno;
+    tui_wake();
+    errno = e;
+}
+
 static void on_term(int sig)
 {
     got_term = sig;
@@ -109,7 +124,7 @@ static void on_term(int sig)
 
 static const int crash_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGABRT, SIGILL};
 #define NCRASH (int)(sizeof crash_signals / sizeof crash_signals[0])
-static struct sigaction old_int, old_term, old_hup, old_crash[NCRASH];
+static struct sigaction old_int, old_term, old_hup, old_winch, old_crash[NCRASH];
 
 static void handlers_install(void)
 {
@@ -121,6 +136,8 @@ static void handlers_install(void)
     sa.sa_handler = on_term;
     sigaction(SIGTERM, &sa, &old_term);
     sigaction(SIGHUP, &sa, &old_hup);
+    sa.sa_handler = on_winch;
+    sigaction(SIGWINCH, &sa, &old_winch);
     sa.sa_handler = on_crash;
     sa.sa_flags = SA_RESETHAND;
     for (int i = 0; i < NCRASH; i++)
@@ -132,6 +149,7 @@ static void handlers_restore(void)
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     sigaction(SIGHUP, &old_hup, NULL);
+    sigaction(SIGWINCH, &old_winch, NULL);
     for (int i = 0; i < NCRASH; i++)
         sigaction(crash_signals[i], &old_crash[i], NULL);
 }
@@ -244,6 +262,13 @@ static void loop(tui_state *t)
                 tui_say(t, LOG_INFO, "interrupt: no run to stop (q leaves the dashboard)");
             dirty = 1;
         }
+        if (got_winch) {
+            got_winch = 0;
+            struct winsize ws;
+            if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0)
+                resizeterm(ws.ws_row, ws.ws_col);
+            dirty = 1;
+        }
         tui_run_poll(t);
         tui_log_drain_stderr(&t->log);
         if (dirty || t->log.serial != drawn_serial || t->running) {
@@ -316,7 +341,7 @@ int tui_run(gs_ctx *ctx, int from_shell)
         fcntl(wake_fd[i], F_SETFL, fcntl(wake_fd[i], F_GETFL) | O_NONBLOCK);
         fcntl(wake_fd[i], F_SETFD, FD_CLOEXEC);
     }
-    got_sigint = got_term = 0;
+    got_sigint = got_term = got_winch = 0;
     saved_tio_ok = tcgetattr(STDIN_FILENO, &saved_tio) == 0;
 
     set_escdelay(25);

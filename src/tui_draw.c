@@ -454,7 +454,7 @@ static void draw_spectrum(tui_state *t, rect r, rect in)
     double df = v->spec.nbins > 1 ? v->spec.freq[1] - v->spec.freq[0] : 0;
     snprintf(title, sizeof title, "%s spectrum, %s scaling%s, %.4g .. %.4g %s, bins %.3g %s%s", v->spec_m.signal,
              sc >= 0 && sc < 4 ? scales[sc] : "", v->spec_m.db ? " in dB" : "", v->spec_m.from, v->spec_m.to,
-             time_unit(&v->spec_m), df, fu, view_current(t->s, &v->spec_m) || t->running ? "" : ", of earlier signals");
+             time_unit(&v->spec_m), df, fu, t->running || view_current(t->s, &v->spec_m) ? "" : ", of earlier signals");
     frame(t, r, title, t->focus == FOCUS_PLOT);
 
     /* the peaks' line(s) under the plot when there is room */
@@ -538,11 +538,14 @@ static void draw_log(tui_state *t, rect r)
     frame(t, r, title, t->focus == FOCUS_LOG);
     /* from the newest line upwards, skipping the rows scrolled back */
     int skip = t->log.scroll, y = r.y + rows;
-    int total = 0;
-    for (int i = t->log.n - 1; i >= 0; i--)
-        total += wrapped_rows(tui_log_get(&t->log, i)->text, w);
-    if (skip > total - rows)
-        skip = t->log.scroll = total - rows > 0 ? total - rows : 0;
+    if (skip > 0) {
+        /* no further back than the oldest line (counted only when scrolled) */
+        int total = 0;
+        for (int i = t->log.n - 1; i >= 0; i--)
+            total += wrapped_rows(tui_log_get(&t->log, i)->text, w);
+        if (skip > total - rows)
+            skip = t->log.scroll = total - rows > 0 ? total - rows : 0;
+    }
     for (int i = t->log.n - 1; i >= 0 && y > r.y; i--) {
         const tui_log_line *ln = tui_log_get(&t->log, i);
         int nr = wrapped_rows(ln->text, w);
