@@ -403,6 +403,8 @@ int tui_run(gs_ctx *ctx, int from_shell)
     tui_history_free(&t->hist);
     tp_grid_free(&t->grid);
     free(t->spec_y);
+    free(t->live_t);
+    free(t->live_y);
     pthread_mutex_destroy(&t->mu);
     if (term) {
         fprintf(stderr, "gearscope: %s: the dashboard stopped%s\n", term == SIGTERM ? "terminated (SIGTERM)"

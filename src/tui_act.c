@@ -62,8 +62,25 @@ static void on_progress(void *arg, double tt, double duration, const signal_set 
     pthread_mutex_lock(&t->mu);
     t->prog_t = tt;
     t->prog_duration = duration;
-    t->prog_sig = so_far;
-    t->prog_n = so_far ? so_far->n : 0;
+    size_t n = so_far ? so_far->n : 0;
+    if (n > t->live_n && t->live_id > 0) {
+        if (n > t->live_cap) {
+            size_t cap = so_far->cap > n ? so_far->cap : 2 * n;
+            double *a = realloc(t->live_t, cap * sizeof *a), *b = a ? realloc(t->live_y, cap * sizeof *b) : NULL;
+            if (a)
+                t->live_t = a;
+            if (b) {
+                t->live_y = b;
+                t->live_cap = cap;
+            }
+        }
+        if (n <= t->live_cap) {
+            memcpy(t->live_t + t->live_n, so_far->v[S_T] + t->live_n, (n - t->live_n) * sizeof(double));
+            memcpy(t->live_y + t->live_n, so_far->v[t->live_id] + t->live_n, (n - t->live_n) * sizeof(double));
+            t->live_n = n;
+        }
+    }
+    t->prog_n = n;
     pthread_mutex_unlock(&t->mu);
     tui_wake();
 }
@@ -91,8 +108,9 @@ static void run_start(tui_state *t, const run_request *rq)
     str_copy(t->shown_name, t->s->name, sizeof t->shown_name);
     t->prog_t = 0;
     t->prog_duration = params_num(&p, P_DURATION);
-    t->prog_sig = NULL;
     t->prog_n = 0;
+    t->live_n = 0;
+    t->live_id = signal_find(params_text(&p, P_SIGNAL));
     t->run_started = wall_now();
     gs_interrupted = 0;
     tui_worker_done = 0;

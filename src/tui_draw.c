@@ -391,14 +391,16 @@ static void draw_time(tui_state *t, rect r, rect in)
     const double *x = NULL, *y = NULL;
     size_t n = 0;
     int partial = 0;
+    int locked = 0;
     if (t->running) {
+        /* held while drawing: the worker may grow the copy meanwhile */
         pthread_mutex_lock(&t->mu);
-        if (t->prog_sig && id >= 0) {
-            x = t->prog_sig->v[S_T];
-            y = t->prog_sig->v[id];
-            n = t->prog_n;
+        locked = 1;
+        if (id == t->live_id) {
+            x = t->live_t;
+            y = t->live_y;
+            n = t->live_n;
         }
-        pthread_mutex_unlock(&t->mu);
     } else if (t->s->signals.n && id >= 0) {
         x = t->s->signals.v[S_T];
         y = t->s->signals.v[id];
@@ -411,12 +413,16 @@ static void draw_time(tui_state *t, rect r, rect in)
         snprintf(title, sizeof title, "%s against time", name);
         frame(t, r, title, t->focus == FOCUS_PLOT);
         centred(t, in, "the signal parameter names none of the run's signals: n picks one");
+        if (locked)
+            pthread_mutex_unlock(&t->mu);
         return;
     }
     if (!tui_view_span(t, VIEW_TIME, &lo, &hi)) {
         snprintf(title, sizeof title, "%s against time", name);
         frame(t, r, title, t->focus == FOCUS_PLOT);
         centred(t, in, "no signals yet: r runs the model");
+        if (locked)
+            pthread_mutex_unlock(&t->mu);
         return;
     }
     if (t->zoom[VIEW_TIME][1] > t->zoom[VIEW_TIME][0]) {
@@ -430,6 +436,8 @@ static void draw_time(tui_state *t, rect r, rect in)
     tp_plot pl = {.x = x, .y = y, .n = n, .x0 = lo, .x1 = hi, .y0 = NAN, .y1 = NAN, .xunit = "s",
                   .yunit = signal_unit(id), .utf8 = t->utf8};
     tp_render(&t->grid, &pl);
+    if (locked)
+        pthread_mutex_unlock(&t->mu);
     copy_grid(t, in.y, in.x);
 }
 

@@ -55,7 +55,12 @@ typedef struct tui_state {
     pthread_mutex_t mu;
     double prog_t, prog_duration, run_started;
     size_t prog_n;
-    const signal_set *prog_sig;     /* the growing signals (read under mu) */
+    /* the growing signal, copied by the progress callback in the worker
+     * (where the run's buffers are surely alive) into the dashboard's own:
+     * the screen never reads memory the run owns; all under mu */
+    int live_id;                    /* the signal shown, or -1 */
+    double *live_t, *live_y;
+    size_t live_n, live_cap;
     gs_params run_p;                /* what the run uses */
     gs_params shown;                /* the session's parameters while it runs */
     char shown_name[128];
