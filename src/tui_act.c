@@ -237,16 +237,17 @@ typedef struct step_rule {
     int id;
     double step;
     int mul;
+    double from_zero;       /* a factor's first step up from 0 */
 } step_rule;
 
 static const step_rule step_rules[] = {
-    {P_ECC, 10, 0}, {P_GAMMA, 10, 0}, {P_SPEED, 60, 0}, {P_TIN, 10, 0}, {P_TOUT, 10, 0},
-    {P_DURATION, 0.5, 0}, {P_FS, 1000, 0}, {P_SETTLE, 0.1, 0}, {P_BACKLASH, 10, 0},
-    {P_STE1, 0.5, 0}, {P_STE2, 0.5, 0}, {P_ZETA_M, 0.01, 0}, {P_MODULE, 0.5, 0},
-    {P_ALPHA0, 1, 0}, {P_WIDTH, 1, 0}, {P_E_MOD, 10, 0}, {P_NU, 0.01, 0},
-    {P_BORE_PINION, 0.5, 0}, {P_BORE_GEAR, 0.5, 0}, {P_RTOL, 10, 1}, {P_ATOL, 10, 1},
-    {P_AA_CUTOFF, 0.05, 0}, {P_OVERLAP, 5, 0}, {P_MAXMEM, 256, 0}, {P_TABLE_POINTS, 2, 1},
-    {P_NFFT, 2, 1},
+    {P_ECC, 10, 0, 0}, {P_GAMMA, 10, 0, 0}, {P_SPEED, 60, 0, 0}, {P_TIN, 10, 0, 0}, {P_TOUT, 10, 0, 0},
+    {P_DURATION, 0.5, 0, 0}, {P_FS, 1000, 0, 0}, {P_SETTLE, 0.1, 0, 0}, {P_BACKLASH, 10, 0, 0},
+    {P_STE1, 0.5, 0, 0}, {P_STE2, 0.5, 0, 0}, {P_ZETA_M, 0.01, 0, 0}, {P_MODULE, 0.5, 0, 0},
+    {P_ALPHA0, 1, 0, 0}, {P_WIDTH, 1, 0, 0}, {P_E_MOD, 10, 0, 0}, {P_NU, 0.01, 0, 0},
+    {P_BORE_PINION, 0.5, 0, 0}, {P_BORE_GEAR, 0.5, 0, 0}, {P_RTOL, 10, 1, 0}, {P_ATOL, 10, 1, 0},
+    {P_AA_CUTOFF, 0.05, 0, 0}, {P_OVERLAP, 5, 0, 0}, {P_MAXMEM, 256, 0, 0}, {P_TABLE_POINTS, 2, 1, 0},
+    {P_NFFT, 2, 1, 1024},
 };
 
 /* A 1-2-5 step near a tenth of v's size. */
@@ -281,7 +282,7 @@ static void step_param(tui_state *t, int dir)
             if (step_rules[i].id == id)
                 rule = &step_rules[i];
         if (rule && rule->mul)
-            next = dir > 0 ? (v > 0 ? v * rule->step : 1) : v / rule->step;
+            next = dir > 0 ? (v > 0 ? v * rule->step : rule->from_zero) : v / rule->step;
         else if (d->type == T_INT)
             next = v + dir;
         else {

@@ -112,9 +112,9 @@ static int put(int y, int x, int w, const char *s, attr_t a)
             break;
         used += cw;
     }
-    attr_set(a, 0, NULL);
+    attrset(a);
     mvaddnwstr(y, x, ws, (int)k);
-    attr_set(A_NORMAL, 0, NULL);
+    attrset(A_NORMAL);
     return used;
 }
 
@@ -122,7 +122,7 @@ static void put_wch(int y, int x, wchar_t ch, attr_t a)
 {
     cchar_t cc;
     wchar_t w[2] = {ch, 0};
-    setcchar(&cc, w, a, 0, NULL);
+    setcchar(&cc, w, a & ~A_COLOR, (short)PAIR_NUMBER(a), NULL);
     mvadd_wch(y, x, &cc);
 }
 
@@ -145,7 +145,7 @@ static void bline(const tui_state *t, int y, int x, int which, int n, attr_t a)
         if (t->utf8) {
             cchar_t cc;
             wchar_t w[2] = {uni[which], 0};
-            setcchar(&cc, w, a, 0, NULL);
+            setcchar(&cc, w, a & ~A_COLOR, (short)PAIR_NUMBER(a), NULL);
             mvadd_wch(yy, xx, &cc);
         } else {
             chtype acs[] = {ACS_ULCORNER, ACS_URCORNER, ACS_LLCORNER, ACS_LRCORNER,
@@ -275,9 +275,9 @@ static void draw_params(tui_state *t, rect r)
             int start = t->edit.cur >= room ? t->edit.cur - room + 1 : 0;
             attr_t ea = A_UNDERLINE;
             fill(y, x + used, room, ea);
-            attr_set(ea, 0, NULL);
+            attrset(ea);
             mvaddnwstr(y, x + used, t->edit.buf + start, room);
-            attr_set(A_NORMAL, 0, NULL);
+            attrset(A_NORMAL);
             cursor_y = y;
             cursor_x = x + used + t->edit.cur - start;
             continue;
@@ -460,9 +460,10 @@ static void draw_spectrum(tui_state *t, rect r, rect in)
     static const char *const scales[] = {"peak", "rms", "power", "psd"};
     int sc = (int)v->spec.opts.scale;
     double df = v->spec.nbins > 1 ? v->spec.freq[1] - v->spec.freq[0] : 0;
-    snprintf(title, sizeof title, "%s spectrum, %s scaling%s, %.4g .. %.4g %s, bins %.3g %s%s", v->spec_m.signal,
-             sc >= 0 && sc < 4 ? scales[sc] : "", v->spec_m.db ? " in dB" : "", v->spec_m.from, v->spec_m.to,
-             time_unit(&v->spec_m), df, fu, t->running || view_current(t->s, &v->spec_m) ? "" : ", of earlier signals");
+    snprintf(title, sizeof title, "%s spectrum %.6g .. %.6g %s, %s%s, %.4g .. %.4g %s, bins %.3g %s%s",
+             v->spec_m.signal, lo, hi, fu, sc >= 0 && sc < 4 ? scales[sc] : "", v->spec_m.db ? " in dB" : "",
+             v->spec_m.from, v->spec_m.to, time_unit(&v->spec_m), df, fu,
+             t->running || view_current(t->s, &v->spec_m) ? "" : ", of earlier signals");
     frame(t, r, title, t->focus == FOCUS_PLOT);
 
     /* the peaks' line(s) under the plot when there is room */
@@ -574,9 +575,9 @@ static void draw_log(tui_state *t, rect r)
             }
             size_t from = (size_t)k * (size_t)w;
             int len = from < n ? (int)(n - from < (size_t)w ? n - from : (size_t)w) : 0;
-            attr_set(a, 0, NULL);
+            attrset(a);
             mvaddnwstr(y, r.x + 1, ws + from, len);
-            attr_set(A_NORMAL, 0, NULL);
+            attrset(A_NORMAL);
             y--;
         }
     }
