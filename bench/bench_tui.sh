@@ -39,10 +39,15 @@ while [ ! -s "$tmp/pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
 sleep 1
 pid=$(cat "$tmp/pid")
 ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+# schedstat's first field counts the ns on a CPU, finer than the ticks
+ns() { cut -d' ' -f1 "/proc/$1/schedstat"; }
 a=$(ticks "$pid")
+na=$(ns "$pid")
 sleep 5
 b=$(ticks "$pid")
+nb=$(ns "$pid")
 hz=$(getconf CLK_TCK)
-echo "idle for 5 s at 200x60: $((b - a)) clock ticks of CPU (1/$hz s each) =" \
+echo "idle for 5 s at 200x60: $((b - a)) clock ticks of CPU (utime+stime, 1/$hz s each) =" \
      "$(echo "scale=3; 100 * ($b - $a) / $hz / 5" | bc) % of one core; target < 1 %"
+echo "  (schedstat: $((nb - na)) ns on a CPU in those 5 s)"
 tm send-keys -t idle q
