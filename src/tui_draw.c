@@ -646,8 +646,8 @@ static void draw_bottom(tui_state *t, rect r)
         return;
     }
     const char *hint = t->ask == ASK_VALUE ? " Enter applies the value (with set), Esc cancels"
-                       : " r run  Esc stop  s spectrum  t time  n signal  [ ] zoom  f stft  p png  w save  l load"
-                         "  : command  ? help  q quit  * = stale";
+                       : " r run  Esc stop  s spectrum  t time  : command  ? help  q quit  n signal  [ ] zoom"
+                         "  f stft  p png  w save  l load  * = stale";
     put(r.y, r.x, r.w, hint, A_NORMAL);
 }
 
