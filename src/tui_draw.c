@@ -215,6 +215,8 @@ static void draw_top(tui_state *t, rect r)
     if (barw > 30)
         barw = 30;
     int x = used + 2;
+    if (barw < 5)
+        x += put(r.y, x, r.w - x, "run", a);
     if (barw >= 5) {
         x += put(r.y, x, 4, "run ", a);
         put_wch(r.y, x++, t->utf8 ? 0x2595 : '[', a);
