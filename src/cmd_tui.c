@@ -33,5 +33,5 @@ const command_def cmd_tui = {
     "script, -c or a pipe there is no terminal to draw on, and tui fails.",
     COMPLETE_NONE,
     1,
-    NULL,
+    NULL, NULL, NULL,
 };
