@@ -469,9 +469,21 @@ static void act(tui_state *t, tui_action a)
     case A_STFT:
         tui_run_line(t, "stft");
         break;
-    case A_PNG:
-        tui_run_line(t, t->view == VIEW_SPECTRUM ? "plot spectrum" : "plot time");
+    case A_PNG: {
+        /* the picture shows what the pane shows: its zoom becomes from= to=
+         * (in s or Hz: a signal without a sampling rate is never zoomed in
+         * units the plot would read otherwise) */
+        char line[160];
+        const double *z = t->zoom[t->view];
+        int spec = t->view == VIEW_SPECTRUM;
+        if (z[1] > z[0] && !(spec && t->s->views.spec_m.per_sample))
+            snprintf(line, sizeof line, "plot %s from=%.9g%s to=%.9g%s", spec ? "spectrum" : "time", z[0],
+                     spec ? "Hz" : "s", z[1], spec ? "Hz" : "s");
+        else
+            snprintf(line, sizeof line, "plot %s", spec ? "spectrum" : "time");
+        tui_run_line(t, line);
         break;
+    }
     case A_SAVE:
         if (t->s->path[0]) {
             tui_run_line(t, "save");
