@@ -85,17 +85,6 @@ int cmd_fail_err(gs_ctx *ctx, const gs_err *e);
 int export_parse(gs_ctx *ctx, const char *what, const opt_def *opts, int argc, lex_word *argv,
                  void *request, const opt_text *file);
 
-/* export's options: cmd_options, with file= required. */
-int export_options(gs_ctx *ctx, const char *what, int argc, lex_word *argv,
-                   const char *const *keys, const char **values);
-
-/* Read key=value options: every word must be one, with a key from the
- * NULL-terminated `keys`; values[i] gets the value of keys[i] or NULL.
- * Fails (with a message naming the command and the allowed keys) on a
- * plain word, an unknown key or a key given twice. */
-int cmd_options(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv,
-                const char *const *keys, const char **values);
-
 /* export's families, next to the data they write */
 int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv);
 int export_signals(gs_ctx *ctx, int argc, lex_word *argv);
@@ -107,6 +96,8 @@ int export_waterfall(gs_ctx *ctx, int argc, lex_word *argv);
 int export_rpmmap(gs_ctx *ctx, int argc, lex_word *argv);
 int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv);
 int export_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv);
+/* and the options of those of the model's data */
+extern const opt_def export_stiffness_options[], export_signals_options[], export_campbell_options[];
 
 /* The command-layer openings of the session's stiffness curves and
  * Campbell table: parse ecc=LIST / rpm=LO:HI (NULL: the defaults), then
@@ -126,6 +117,9 @@ const char *time_unit(const view_meta *m);
 /* The prompt's history file (GEARSCOPE_HISTORY, else ~/.gearscope_history)
  * into buf; 0 when there is none (history off, or no HOME). */
 int history_file(char *buf, size_t n);
+
+/* run's options into a request, as run reads them (the dashboard's :run too). */
+int run_options_parse(gs_ctx *ctx, int argc, lex_word *argv, run_request *rq);
 
 /* run's summary lines, as run prints them (the dashboard's log too). */
 void run_print_summary(FILE *out, const run_result *r);

@@ -4,18 +4,6 @@
 #include <stdio.h>
 #include <string.h>
 
-int export_options(gs_ctx *ctx, const char *what, int argc, lex_word *argv,
-                   const char *const *keys, const char **values)
-{
-    char cmd[64];
-    snprintf(cmd, sizeof cmd, "export %s", what);
-    if (cmd_options(ctx, cmd, argc, argv, keys, values) != GS_OK)
-        return GS_ERR;
-    if (!values[0] || !values[0][0])   /* keys[0] is always "file" */
-        return cmd_fail(ctx, "%s needs file=PATH", cmd);
-    return GS_OK;
-}
-
 int export_parse(gs_ctx *ctx, const char *what, const opt_def *opts, int argc, lex_word *argv,
                  void *request, const opt_text *file)
 {

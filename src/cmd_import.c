@@ -5,26 +5,40 @@
 
 #include <stdio.h>
 
+typedef struct import_options {
+    opt_text file;
+    opt_num fs;
+    opt_text columns;
+    opt_num rpm;
+    opt_text unit, prefix;
+} import_options;
+
+static const opt_def import_option_table[] = {
+    OPT_TEXT_(import_options, file, "file", NULL, NULL, "a CSV file or a level 5 MAT-file (required)"),
+    OPT_QUANTITY_(import_options, fs, "fs", Q_FREQ, "Hz", NULL, "a column t or time, else none",
+                  "the sampling rate"),
+    OPT_TEXT_(import_options, columns, "columns", NULL, "all", "the columns kept, as a list"),
+    OPT_QUANTITY_(import_options, rpm, "rpm", Q_SPEED, "rpm", NULL, "none", "a constant speed (labels peaks)"),
+    OPT_TEXT_(import_options, unit, "unit", NULL, "the file's, else none", "the columns' unit"),
+    OPT_TEXT_(import_options, prefix, "prefix", NULL, "none", "put before every name"),
+    OPT_END,
+};
+
 static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"file", "fs", "columns", "rpm", "unit", "prefix", NULL};
-    const char *val[6];
-    if (cmd_options(ctx, "import", argc, argv, keys, val) != GS_OK)
+    import_options o;
+    if (opts_parse("import", import_option_table, argc, argv, &o, &ctx->err) != GS_OK)
         return GS_ERR;
-    if (!val[0] || !val[0][0])
+    if (!o.file.given || !o.file.v[0])
         return cmd_fail(ctx, "import needs file=PATH (a CSV file or a level 5 MAT-file)");
-    import_request rq = {.file = val[0], .columns = val[2], .unit = val[4], .prefix = val[5]};
-    gs_err e;
-    if (val[1]) {
-        if (quantity_parse(val[1], Q_FREQ, "Hz", "fs", &rq.fs, &e) != GS_OK)
-            return cmd_fail(ctx, "import: %s", e.msg);
+    import_request rq = {.file = o.file.v, .columns = o.columns.v, .unit = o.unit.v, .prefix = o.prefix.v};
+    if (o.fs.given) {
+        rq.fs = o.fs.v;
         if (!(rq.fs > 0))
             return cmd_fail(ctx, "import: fs must be positive, got %g Hz", rq.fs);
     }
-    if (val[3]) {
-        if (quantity_parse(val[3], Q_SPEED, "rpm", "rpm", &rq.rpm, &e) != GS_OK)
-            return cmd_fail(ctx, "import: %s", e.msg);
-        rq.rpm *= 60 / (2 * 3.14159265358979323846);
+    if (o.rpm.given) {
+        rq.rpm = o.rpm.v * 60 / (2 * 3.14159265358979323846);
         if (!(rq.rpm > 0))
             return cmd_fail(ctx, "import: rpm must be positive, got %g rpm", rq.rpm);
     }
@@ -59,5 +73,5 @@ const command_def cmd_import = {
     "signal's, as in re-imported gearscope exports).  The analysis commands\n"
     "then take signal=NAME.",
     COMPLETE_FILE, 0,
-    NULL,
+    NULL, import_option_table, NULL,
 };

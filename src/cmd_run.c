@@ -87,13 +87,36 @@ void run_print_summary(FILE *out, const run_result *res)
             100 * res->contact_loss[0], 100 * res->contact_loss[1]);
 }
 
+/* run's options, as typed: session_run_params reads each as the parameter
+ * of its name (with what a run-up implies). */
+typedef struct run_options {
+    opt_text duration, fs, speed, runup, settle, solver;
+} run_options;
+
+static const opt_def run_option_table[] = {
+    OPT_TEXT_(run_options, duration, "duration", NULL, "the duration parameter", "the time simulated"),
+    OPT_TEXT_(run_options, fs, "fs", NULL, "the fs parameter", "the sampling rate of the signals"),
+    OPT_TEXT_(run_options, speed, "speed", NULL, "the speed parameter", "the pinion speed"),
+    OPT_TEXT_(run_options, runup, "runup", NULL, "the runup parameter", "RPM0:RPM1: a speed profile (drive speed)"),
+    OPT_TEXT_(run_options, settle, "settle", NULL, "the settle parameter", "the span left out at the start"),
+    OPT_TEXT_(run_options, solver, "solver", NULL, "the solver parameter", "the stepper, or auto"),
+    OPT_END,
+};
+
+int run_options_parse(gs_ctx *ctx, int argc, lex_word *argv, run_request *rq)
+{
+    run_options o;
+    if (opts_parse("run", run_option_table, argc, argv, &o, &ctx->err) != GS_OK)
+        return GS_ERR;
+    *rq = (run_request){o.duration.v, o.fs.v, o.speed.v, o.runup.v, o.settle.v, o.solver.v};
+    return GS_OK;
+}
+
 static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"duration", "fs", "speed", "runup", "settle", "solver", NULL};
-    const char *val[6];
-    if (cmd_options(ctx, "run", argc, argv, keys, val) != GS_OK)
+    run_request rq;
+    if (run_options_parse(ctx, argc, argv, &rq) != GS_OK)
         return GS_ERR;
-    run_request rq = {val[0], val[1], val[2], val[3], val[4], val[5]};
     gs_params p;
     if (session_run_params(ctx->session, &rq, &p, &ctx->err) != GS_OK)
         return GS_ERR;
@@ -134,7 +157,7 @@ const command_def cmd_run = {
     "partial.  A run whose signals would exceed maxmem is refused.",
     COMPLETE_NONE,
     0,
-    NULL,
+    NULL, run_option_table, NULL,
 };
 
 static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
@@ -186,7 +209,7 @@ const command_def cmd_signals = {
     "(import) follow, with their own rate or none.",
     COMPLETE_NONE,
     1,
-    NULL,
+    NULL, NULL, NULL,
 };
 
 static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
@@ -226,7 +249,7 @@ const command_def cmd_modes = {
     "the rigid-body mode.",
     COMPLETE_NONE,
     1,
-    NULL,
+    NULL, NULL, NULL,
 };
 
 static const param_id run_params_shown[] = {
@@ -235,20 +258,32 @@ static const param_id run_params_shown[] = {
     P_CONTACT, P_BACKLASH, P_STE1, P_STE2, P_ZETA_M,
 };
 
+typedef struct export_signals_request {
+    opt_text file, signals;
+    opt_num from, to;
+} export_signals_request;
+
+const opt_def export_signals_options[] = {
+    OPT_TEXT_(export_signals_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
+    OPT_TEXT_(export_signals_request, signals, "signals", NULL, "all", "the signals, as a list"),
+    OPT_QUANTITY_(export_signals_request, from, "from", Q_TIME, "s", NULL, "the run's start", "the span's start in s"),
+    OPT_QUANTITY_(export_signals_request, to, "to", Q_TIME, "s", NULL, "the run's end", "the span's end in s"),
+    OPT_END,
+};
+
 int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"file", "signals", "from", "to", NULL};
-    const char *val[4];
-    if (export_options(ctx, "signals", argc, argv, keys, val) != GS_OK)
+    export_signals_request rq = {0};
+    if (export_parse(ctx, "signals", export_signals_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
     const signal_set *sg = &s->signals;
     if (sg->n == 0)
         return cmd_fail(ctx, "export signals: no signals yet: run the model first (run)");
     int cols[S_COUNT], nc = 0;
-    if (val[1]) {
+    if (rq.signals.given) {
         char buf[1024];
-        str_copy(buf, val[1], sizeof buf);
+        str_copy(buf, rq.signals.v, sizeof buf);
         for (char *save, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
             int id = signal_find(tok);
             if (id < 0)
@@ -262,11 +297,9 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
         for (int i = 1; i < S_COUNT; i++)
             cols[nc++] = i;
     }
-    double t0 = sg->v[S_T][0], t1 = sg->v[S_T][sg->n - 1], from = t0, to = t1;
+    double t0 = sg->v[S_T][0], t1 = sg->v[S_T][sg->n - 1];
+    double from = rq.from.given ? rq.from.v : t0, to = rq.to.given ? rq.to.v : t1;
     gs_err e;
-    if ((val[2] && quantity_parse(val[2], Q_TIME, "s", "from", &from, &e) != GS_OK) ||
-        (val[3] && quantity_parse(val[3], Q_TIME, "s", "to", &to, &e) != GS_OK))
-        return cmd_fail(ctx, "export signals: %s", e.msg);
     if (from < t0 || to > t1 + 0.5 / sg->fs || from >= to)
         return cmd_fail(ctx, "export signals: from= and to= must lie in the run, %g .. %g s, with "
                         "from before to", t0, t1);
@@ -298,9 +331,9 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
         return cmd_fail(ctx, "export signals: no sample lies in %g .. %g s (samples are %g s apart)",
                         from, to, 1 / sg->fs);
     }
-    if (csv_commit(&d, val[0], params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
+    if (csv_commit(&d, rq.file.v, params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
-    fprintf(ctx->out, "exported %zu rows of %d signals to %s\n", rows, nc + 1, val[0]);
+    fprintf(ctx->out, "exported %zu rows of %d signals to %s\n", rows, nc + 1, rq.file.v);
     return GS_OK;
 }
 
@@ -333,15 +366,22 @@ int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_t
     return session_campbell(ctx->session, rpm_range ? range : NULL, out, &ctx->err);
 }
 
+typedef struct export_campbell_request { opt_text file, rpm; } export_campbell_request;
+
+const opt_def export_campbell_options[] = {
+    OPT_TEXT_(export_campbell_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
+    OPT_TEXT_(export_campbell_request, rpm, "rpm", NULL, "0 to 1.5 x speed", "the pinion speeds LO:HI"),
+    OPT_END,
+};
+
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"file", "rpm", NULL};
-    const char *val[2];
-    if (export_options(ctx, "campbell", argc, argv, keys, val) != GS_OK)
+    export_campbell_request rq = {0};
+    if (export_parse(ctx, "campbell", export_campbell_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
     campbell_table c;
-    if (campbell_get(ctx, "export campbell", val[1], &c) != GS_OK)
+    if (campbell_get(ctx, "export campbell", rq.rpm.v, &c) != GS_OK)
         return GS_ERR;
     gs_err e;
     char command[1024];
@@ -367,9 +407,9 @@ int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
             fprintf(d.f, ",%.9g", c.modes.f_damped[i]);
         fprintf(d.f, "\n");
     }
-    if (csv_commit(&d, val[0], params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
+    if (csv_commit(&d, rq.file.v, params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
     fprintf(ctx->out, "exported %d rows of the Campbell table (%d damped modes) to %s\n", rows,
-            c.modes.n_damped, val[0]);
+            c.modes.n_damped, rq.file.v);
     return GS_OK;
 }

@@ -66,17 +66,25 @@ static int ecc_tables_get(gs_ctx *ctx, const char *cmd, const char *list, int wa
     return session_ecc_tables(ctx->session, ecc, n, want_stage1, et, &ctx->err);
 }
 
+/* ecc= and stage= keep their own readers (a list, and stage's wording). */
+typedef struct stiffness_options { opt_text ecc, stage; } stiffness_options;
+
+static const opt_def stiffness_option_table[] = {
+    OPT_TEXT_(stiffness_options, ecc, "ecc", NULL, "the ecc parameter", "eccentricities, as a list (0,50,100um)"),
+    OPT_TEXT_(stiffness_options, stage, "stage", NULL, "both", "1 or 2"),
+    OPT_END,
+};
+
 static int do_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"ecc", "stage", NULL};
-    const char *val[2];
-    if (cmd_options(ctx, "stiffness", argc, argv, keys, val) != GS_OK)
+    stiffness_options o;
+    if (opts_parse("stiffness", stiffness_option_table, argc, argv, &o, &ctx->err) != GS_OK)
         return GS_ERR;
     int stage = 0;
-    if (parse_stage(ctx, val[1], &stage) != GS_OK)
+    if (parse_stage(ctx, o.stage.v, &stage) != GS_OK)
         return GS_ERR;
     ecc_tables et;
-    if (ecc_tables_get(ctx, "stiffness", val[0], stage != 2, &et) != GS_OK)
+    if (ecc_tables_get(ctx, "stiffness", o.ecc.v, stage != 2, &et) != GS_OK)
         return GS_ERR;
     const int n = et.n;
     const double *ecc = et.ecc;
@@ -112,7 +120,7 @@ const command_def cmd_stiffness = {
     "whether they are current).",
     COMPLETE_NONE,
     0,
-    NULL,
+    NULL, stiffness_option_table, NULL,
 };
 
 static const param_id stiffness_params[] = {
@@ -130,15 +138,22 @@ int stiffness_curves_get(gs_ctx *ctx, const char *cmd, const char *list, stiffne
     return session_stiffness_curves(ctx->session, ecc, n, out, &ctx->err);
 }
 
+typedef struct export_stiffness_request { opt_text file, ecc; } export_stiffness_request;
+
+const opt_def export_stiffness_options[] = {
+    OPT_TEXT_(export_stiffness_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
+    OPT_TEXT_(export_stiffness_request, ecc, "ecc", NULL, "the ecc parameter", "eccentricities, as a list"),
+    OPT_END,
+};
+
 int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    static const char *const keys[] = {"file", "ecc", NULL};
-    const char *val[2];
-    if (export_options(ctx, "stiffness", argc, argv, keys, val) != GS_OK)
+    export_stiffness_request rq = {0};
+    if (export_parse(ctx, "stiffness", export_stiffness_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
     stiffness_curves c;
-    if (stiffness_curves_get(ctx, "export stiffness", val[1], &c) != GS_OK)
+    if (stiffness_curves_get(ctx, "export stiffness", rq.ecc.v, &c) != GS_OK)
         return GS_ERR;
     gs_err e;
     char command[1024];
@@ -161,9 +176,9 @@ int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
     }
     int rows = c.rows, cols = c.n + 1;
     stiffness_curves_free(&c);
-    if (csv_commit(&d, val[0], params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
+    if (csv_commit(&d, rq.file.v, params_int(&s->params, P_OVERWRITE), &e) != GS_OK)
         return cmd_fail_err(ctx, &e);
-    fprintf(ctx->out, "exported %d rows of %d stiffness columns to %s\n", rows, cols, val[0]);
+    fprintf(ctx->out, "exported %d rows of %d stiffness columns to %s\n", rows, cols, rq.file.v);
     return GS_OK;
 }
 

@@ -64,34 +64,3 @@ int cmd_fail_err(gs_ctx *ctx, const gs_err *e)
         str_copy(ctx->err.msg, e->msg, sizeof ctx->err.msg);
     return GS_ERR;
 }
-
-int cmd_options(gs_ctx *ctx, const char *cmd, int argc, lex_word *argv,
-                const char *const *keys, const char **values)
-{
-    char allowed[256] = "";
-    int nkeys = 0;
-    for (; keys[nkeys]; nkeys++) {
-        values[nkeys] = NULL;
-        if (strlen(allowed) + strlen(keys[nkeys]) + 3 < sizeof allowed) {
-            strcat(allowed, nkeys ? " " : "");
-            strcat(allowed, keys[nkeys]);
-            strcat(allowed, "=");
-        }
-    }
-    for (int i = 0; i < argc; i++) {
-        const char *w = argv[i].text;
-        if (argv[i].eq <= 0)
-            return cmd_fail(ctx, "%s: '%s' is not an option (options are key=value: %s)", cmd, w,
-                            allowed);
-        int k;
-        for (k = 0; k < nkeys; k++)
-            if (strlen(keys[k]) == (size_t)argv[i].eq && !strncmp(w, keys[k], (size_t)argv[i].eq))
-                break;
-        if (k == nkeys)
-            return cmd_fail(ctx, "%s: unknown option '%.*s' (takes %s)", cmd, argv[i].eq, w, allowed);
-        if (values[k])
-            return cmd_fail(ctx, "%s: %s= is given twice", cmd, keys[k]);
-        values[k] = w + argv[i].eq + 1;
-    }
-    return GS_OK;
-}

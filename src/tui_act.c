@@ -172,14 +172,11 @@ static void command_line(tui_state *t, const char *line)
             has_run = 1;
     if (only && has_run) {
         tui_say(t, LOG_ECHO, "> %s", line);
-        static const char *const keys[] = {"duration", "fs", "speed", "runup", "settle", "solver", NULL};
-        const char *val[6];
-        if (cmd_options(t->ctx, "run", l.cmd[0].argc - 1, l.cmd[0].argv + 1, keys, val) != GS_OK) {
+        run_request rq;
+        if (run_options_parse(t->ctx, l.cmd[0].argc - 1, l.cmd[0].argv + 1, &rq) != GS_OK)
             exec_report(t->ctx);
-        } else {
-            run_request rq = {val[0], val[1], val[2], val[3], val[4], val[5]};
+        else
             run_start(t, &rq);
-        }
     } else if (has_run) {
         tui_say(t, LOG_ECHO, "> %s", line);
         tui_say(t, LOG_ERR, "error: tui: run goes in the background only on a line of its own "

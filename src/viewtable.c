@@ -26,8 +26,8 @@ const view_kind view_kinds[] = {
      Q_SPEED, NULL},
     {"orderspectrum", orderspectrum_meta, &cmd_orderspectrum, export_orderspectrum, export_file_options,
      plot_kind_orderspectrum, Q_NONE, NULL},
-    {"stiffness", NULL, NULL, export_stiffness, NULL, plot_kind_stiffness, Q_NONE, "ecc"},
-    {"signals", NULL, NULL, export_signals, NULL, NULL, Q_NONE, NULL},
-    {"campbell", NULL, NULL, export_campbell, NULL, plot_kind_campbell, Q_NONE, "rpm"},
+    {"stiffness", NULL, NULL, export_stiffness, export_stiffness_options, plot_kind_stiffness, Q_NONE, "ecc"},
+    {"signals", NULL, NULL, export_signals, export_signals_options, NULL, Q_NONE, NULL},
+    {"campbell", NULL, NULL, export_campbell, export_campbell_options, plot_kind_campbell, Q_NONE, "rpm"},
     {NULL, NULL, NULL, NULL, NULL, NULL, Q_NONE, NULL},
 };
