@@ -369,7 +369,8 @@ static int do_rpmmap(gs_ctx *ctx, int argc, lex_word *argv)
 {
     rpmmap_request rq;
     char line[512];
-    if (analysis_options(ctx, "rpmmap", rpmmap_options, argc, argv, &rq, &rq.a.command, line, sizeof line) != GS_OK)
+    if (analysis_options(ctx, "rpmmap", rpmmap_options, argc, argv, &rq, &rq.a.command, line,
+                         sizeof line) != GS_OK)
         return GS_ERR;
     rpmmap_result r;
     if (view_rpmmap_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)

@@ -97,7 +97,8 @@ static const opt_def run_option_table[] = {
     OPT_TEXT_(run_options, duration, "duration", NULL, "the duration parameter", "the time simulated"),
     OPT_TEXT_(run_options, fs, "fs", NULL, "the fs parameter", "the sampling rate of the signals"),
     OPT_TEXT_(run_options, speed, "speed", NULL, "the speed parameter", "the pinion speed"),
-    OPT_TEXT_(run_options, runup, "runup", NULL, "the runup parameter", "RPM0:RPM1: a speed profile (drive speed)"),
+    OPT_TEXT_(run_options, runup, "runup", NULL, "the runup parameter",
+              "RPM0:RPM1: a speed profile (drive speed)"),
     OPT_TEXT_(run_options, settle, "settle", NULL, "the settle parameter", "the span left out at the start"),
     OPT_TEXT_(run_options, solver, "solver", NULL, "the solver parameter", "the stepper, or auto"),
     OPT_END,
@@ -266,7 +267,8 @@ typedef struct export_signals_request {
 const opt_def export_signals_options[] = {
     OPT_TEXT_(export_signals_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
     OPT_TEXT_(export_signals_request, signals, "signals", NULL, "all", "the signals, as a list"),
-    OPT_QUANTITY_(export_signals_request, from, "from", Q_TIME, "s", NULL, "the run's start", "the span's start in s"),
+    OPT_QUANTITY_(export_signals_request, from, "from", Q_TIME, "s", NULL, "the run's start",
+                  "the span's start in s"),
     OPT_QUANTITY_(export_signals_request, to, "to", Q_TIME, "s", NULL, "the run's end", "the span's end in s"),
     OPT_END,
 };

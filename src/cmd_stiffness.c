@@ -70,7 +70,8 @@ static int ecc_tables_get(gs_ctx *ctx, const char *cmd, const char *list, int wa
 typedef struct stiffness_options { opt_text ecc, stage; } stiffness_options;
 
 static const opt_def stiffness_option_table[] = {
-    OPT_TEXT_(stiffness_options, ecc, "ecc", NULL, "the ecc parameter", "eccentricities, as a list (0,50,100um)"),
+    OPT_TEXT_(stiffness_options, ecc, "ecc", NULL, "the ecc parameter",
+              "eccentricities, as a list (0,50,100um)"),
     OPT_TEXT_(stiffness_options, stage, "stage", NULL, "both", "1 or 2"),
     OPT_END,
 };
