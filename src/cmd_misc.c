@@ -3,15 +3,20 @@
 #include "strutil.h"
 #include "viewtable.h"
 
+#include <stdarg.h>
 #include <string.h>
 
 static void print_options(gs_ctx *ctx, const opt_def *opts)
 {
+    int w = 0;
+    for (const opt_def *o = opts; o->name; o++)
+        if ((int)strlen(o->name) + 1 > w)
+            w = (int)strlen(o->name) + 1;
     for (const opt_def *o = opts; o->name; o++) {
         char name[48], line[512];
         snprintf(name, sizeof name, "%s=", o->name);
         opts_describe(o, line, sizeof line);
-        fprintf(ctx->out, "  %-10s %s\n", name, line);
+        fprintf(ctx->out, "  %-*s  %s\n", w, name, line);
     }
 }
 
@@ -19,8 +24,12 @@ static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
 {
     if (argc == 0) {
         fprintf(ctx->out, "commands (help CMD for its usage, help NAME for a parameter):\n");
+        int w = 0;
         for (int i = 0; command_table[i]; i++)
-            fprintf(ctx->out, "  %-10s %s\n", command_table[i]->name, command_table[i]->summary);
+            if ((int)strlen(command_table[i]->name) > w)
+                w = (int)strlen(command_table[i]->name);
+        for (int i = 0; command_table[i]; i++)
+            fprintf(ctx->out, "  %-*s  %s\n", w, command_table[i]->name, command_table[i]->summary);
         fprintf(ctx->out, "values take units (50um, 1240rpm, 20kHz, 10s, 20deg, 75%%); "
                           "several commands on a line are separated by ';'\n");
         return GS_OK;
@@ -69,14 +78,27 @@ const command_def cmd_help = {
     NULL, NULL, NULL,
 };
 
-/* status's line of a computed view ("" when it is not). */
-static void view_describe(const gs_session *s, const view_kind *k, char *buf, size_t n)
+/* status's rows: a label column as wide as the longest label status can
+ * print (a view kind's name, such as orderspectrum), then the state. */
+static int status_label_width(void)
 {
-    const view_meta *m = k->meta(&s->views);
-    buf[0] = '\0';
-    if (m->valid)
-        snprintf(buf, n, "%-9s %s of %s over %.6g .. %.6g%s", k->name, m->command, m->signal, m->from, m->to,
-                 view_current(s, m) ? "" : " (of earlier signals: recompute it)");
+    int w = (int)strlen("stiffness 1");
+    for (int i = 0; view_at(i); i++)
+        if ((int)strlen(view_at(i)->name) > w)
+            w = (int)strlen(view_at(i)->name);
+    return w;
+}
+
+static void status_row(gs_ctx *ctx, int w, const char *label, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static void status_row(gs_ctx *ctx, int w, const char *label, const char *fmt, ...)
+{
+    fprintf(ctx->out, "%-*s  ", w, label);
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(ctx->out, fmt, ap);
+    va_end(ap);
+    fputc('\n', ctx->out);
 }
 
 static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
@@ -84,13 +106,13 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
     (void)argc;
     (void)argv;
     const gs_session *s = ctx->session;
+    const int w = status_label_width();
     gs_params defaults;
     params_defaults(&defaults);
-    fprintf(ctx->out, "session   %s", s->name);
     if (s->path[0])
-        fprintf(ctx->out, " (%s%s)\n", s->path, s->modified ? ", changed since saved" : "");
+        status_row(ctx, w, "session", "%s (%s%s)", s->name, s->path, s->modified ? ", changed since saved" : "");
     else
-        fprintf(ctx->out, " (%s)\n", s->modified ? "not saved" : "built-in defaults");
+        status_row(ctx, w, "session", "%s (%s)", s->name, s->modified ? "not saved" : "built-in defaults");
     int n = 0;
     char names[512] = "";
     for (int i = 0; i < P_COUNT; i++)
@@ -102,38 +124,39 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
             }
         }
     if (n)
-        fprintf(ctx->out, "params    %d of %d differ from the defaults:%s\n", n, P_COUNT, names);
+        status_row(ctx, w, "params", "%d of %d differ from the defaults:%s", n, P_COUNT, names);
     else
-        fprintf(ctx->out, "params    all %d at the paper session's defaults\n", P_COUNT);
+        status_row(ctx, w, "params", "all %d at the paper session's defaults", P_COUNT);
     for (int stage = 0; stage < 2; stage++) {
         const char *changed;
         const mesh_table *t = &s->stiffness.table[stage];
-        fprintf(ctx->out, "stiffness stage %d: ", stage + 1);
+        char label[32];
+        snprintf(label, sizeof label, "stiffness %d", stage + 1);
         if (gearbox_table_current(&s->stiffness, &s->params, stage, &changed))
-            fprintf(ctx->out, "current (%d points over %s, built in %.3g s)\n", t->n,
-                    t->period > 3.1416 ? "one pinion revolution" : "one mesh cycle",
-                    s->stiffness.build_seconds[stage]);
+            status_row(ctx, w, label, "current (%d points over %s, built in %.3g s)", t->n,
+                       t->period > 3.1416 ? "one pinion revolution" : "one mesh cycle",
+                       s->stiffness.build_seconds[stage]);
         else if (changed)
-            fprintf(ctx->out, "stale (%s changed; rebuilt when next needed)\n", changed);
+            status_row(ctx, w, label, "stale (%s changed; rebuilt when next needed)", changed);
         else
-            fprintf(ctx->out, "not computed\n");
+            status_row(ctx, w, label, "not computed");
     }
     const signal_set *sg = &s->signals;
     if (sg->n == 0)
-        fprintf(ctx->out, "signals   none (run makes them)\n");
+        status_row(ctx, w, "signals", "none (run makes them)");
     else
-        fprintf(ctx->out, "signals   %zu samples at %g Hz over %.6g .. %.6g s, solver %s%s%s\n", sg->n,
-                sg->fs, sg->v[S_T][0], sg->v[S_T][sg->n - 1], sg->solver,
-                sg->partial ? ", partial (stopped)" : "",
-                params_equal(&s->run_base, &s->params) ? "" : "; the parameters changed since");
+        status_row(ctx, w, "signals", "%zu samples at %g Hz over %.6g .. %.6g s, solver %s%s%s", sg->n, sg->fs,
+                   sg->v[S_T][0], sg->v[S_T][sg->n - 1], sg->solver, sg->partial ? ", partial (stopped)" : "",
+                   params_equal(&s->run_base, &s->params) ? "" : "; the parameters changed since");
     if (s->imported.ncols)
-        fprintf(ctx->out, "imported  %zu signals of %zu samples from %s\n", s->imported.ncols,
-                s->imported.n, s->imported.path);
+        status_row(ctx, w, "imported", "%zu signals of %zu samples from %s", s->imported.ncols, s->imported.n,
+                   s->imported.path);
     for (int i = 0; view_at(i); i++) {
-        char line[1024];
-        view_describe(s, view_at(i), line, sizeof line);
-        if (line[0])
-            fprintf(ctx->out, "%s\n", line);
+        const view_kind *k = view_at(i);
+        const view_meta *m = k->meta(&s->views);
+        if (m->valid)
+            status_row(ctx, w, k->name, "%s of %s over %.6g .. %.6g %s%s", m->command, m->signal, m->from, m->to,
+                       time_unit(m), view_current(s, m) ? "" : " (of earlier signals: recompute it)");
     }
     return GS_OK;
 }
