@@ -20,6 +20,66 @@ static void print_options(gs_ctx *ctx, const opt_def *opts)
     }
 }
 
+/* Does plot's option o apply to plot kind k?  from= and to= where the kind
+ * has an axis to zoom; an option one kind owns only to that kind. */
+static int plot_option_applies(const view_kind *k, const opt_def *o)
+{
+    if (!strcmp(o->name, "from") || !strcmp(o->name, "to"))
+        return k->plot_range != Q_NONE;
+    for (const view_kind *other = view_kinds; other->name; other++)
+        if (other->plot_option && !strcmp(other->plot_option, o->name))
+            return other == k;
+    return 1;
+}
+
+/* help CMD WORD: one of the command's choices (plot's kinds, export's
+ * families), with the options that follow it. */
+static int help_choice(gs_ctx *ctx, const command_def *c, const char *word)
+{
+    int i;
+    for (i = 0; c->choice(i) && strcmp(c->choice(i), word); i++)
+        ;
+    if (!c->choice(i)) {
+        char list[512] = "";
+        for (int j = 0; c->choice(j); j++)
+            if (strlen(list) + strlen(c->choice(j)) + 3 < sizeof list)
+                strcat(strcat(list, j ? ", " : ""), c->choice(j));
+        return cmd_fail(ctx, "help %s: no %s '%s' (%s takes: %s)", c->name,
+                        c->choice_opts ? "family" : "kind", word, c->name, list);
+    }
+    const view_kind *k = view_kind_find(word);
+    const opt_def *opts = c->choice_opts ? c->choice_opts(word) : c->opts;
+    int plot = !c->choice_opts && k;
+    fprintf(ctx->out, "usage: %s %s", c->name, word);
+    for (const opt_def *o = opts; o && o->name; o++)
+        if (!plot || plot_option_applies(k, o))
+            fprintf(ctx->out, " [%s=]", o->name);
+    fprintf(ctx->out, "\n");
+    fprintf(ctx->out, "  %s", k ? k->summary : word);
+    if (k && k->meta)
+        fprintf(ctx->out, " (%s computes it)", k->computed_by->name);
+    static const char *const range_unit[Q_KIND_COUNT] = {[Q_TIME] = "s", [Q_FREQ] = "Hz", [Q_SPEED] = "rpm"};
+    if (plot && k->plot_range != Q_NONE)
+        fprintf(ctx->out, "; from= and to= are in %s", range_unit[k->plot_range]);
+    fprintf(ctx->out, "\n");
+    if (opts && opts->name) {
+        fprintf(ctx->out, "\noptions:\n");
+        int w = 0;
+        for (const opt_def *o = opts; o->name; o++)
+            if ((!plot || plot_option_applies(k, o)) && (int)strlen(o->name) + 1 > w)
+                w = (int)strlen(o->name) + 1;
+        for (const opt_def *o = opts; o->name; o++) {
+            if (plot && !plot_option_applies(k, o))
+                continue;
+            char name[48], line[512];
+            snprintf(name, sizeof name, "%s=", o->name);
+            opts_describe(o, line, sizeof line);
+            fprintf(ctx->out, "  %-*s  %s\n", w, name, line);
+        }
+    }
+    return GS_OK;
+}
+
 static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
 {
     if (argc == 0) {
@@ -34,10 +94,13 @@ static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
                           "several commands on a line are separated by ';'\n");
         return GS_OK;
     }
-    if (argc > 1)
-        return cmd_fail(ctx, "help takes one command or parameter name");
     const char *what = argv[0].text;
     const command_def *c = command_find(what);
+    if (argc == 2 && c && c->choice)
+        return help_choice(ctx, c, argv[1].text);
+    if (argc > 1)
+        return cmd_fail(ctx, "help takes one command or parameter name, or a command and one of its "
+                        "kinds (help plot spectrum, help export signals)");
     if (c) {
         fprintf(ctx->out, "usage: %s\n  %s\n\n%s\n", c->usage, c->summary, c->details);
         if (c->opts) {
@@ -68,11 +131,13 @@ static int do_help(gs_ctx *ctx, int argc, lex_word *argv)
 }
 
 const command_def cmd_help = {
-    "help", do_help, "help [CMD|NAME]",
+    "help", do_help, "help [CMD [KIND]|NAME]",
     "list the commands, or describe one command or parameter",
     "Without arguments, lists every command with a one-line summary.  With a\n"
     "command name, prints its usage and what it does; with a parameter name,\n"
-    "its value, meaning, unit, range, default and source.",
+    "its value, meaning, unit, range, default and source.  help plot KIND and\n"
+    "help export WHAT describe one kind of picture or export: its usage, what\n"
+    "it shows, and the options that apply to it.",
     COMPLETE_COMMAND,
     0,
     NULL, NULL, NULL,

@@ -26,6 +26,7 @@ typedef struct view_kind {
     int (*plot)(plot_job *j);           /* NULL: not plotted */
     quantity_kind plot_range;           /* what plot's from= to= are in (Q_NONE: not taken) */
     const char *plot_option;            /* the one plot option only this kind takes, or NULL */
+    const char *summary;                /* what it is, for help plot KIND and help export KIND */
 } view_kind;
 
 /* Plot lists its kinds in the table's order; export lists the model's data
