@@ -73,6 +73,19 @@ static void add_params(void)
         add_candidate(param_def_of(i)->name);
 }
 
+static gs_ctx *shell_ctx;
+
+/* The signals there are: a run's (all of them, so that a name can be
+ * completed before the run) and the imported ones. */
+static void add_signal_names(void)
+{
+    for (int i = 0; i < S_COUNT; i++)
+        add_candidate(signal_name(i));
+    const imported_set *im = shell_ctx ? &shell_ctx->session->imported : NULL;
+    for (size_t i = 0; im && i < im->ncols; i++)
+        add_candidate(im->names[i]);
+}
+
 /* Values of a parameter: its choices.  Returns 0 when its values are file
  * names (outdir), so that readline completes those. */
 static int add_values(int id)
@@ -80,6 +93,10 @@ static int add_values(int id)
     const param_def *d = param_def_of(id);
     if (id == P_OUTDIR)
         return 0;
+    if (id == P_SIGNAL) {
+        add_signal_names();
+        return 1;
+    }
     int n = param_choice_count(id);
     for (int i = 0; i < n && i < 64; i++)
         add_candidate(param_choice(id, i, choice_store[i], sizeof choice_store[i]));
@@ -144,7 +161,13 @@ static char **complete(const char *text, int start, int end)
         char key[64];
         snprintf(key, sizeof key, "%.*s", (int)strcspn(words[nw - 1], "="), words[nw - 1]);
         const opt_def *o = opts_find(opts, key);
-        if (o && o->type == OPT_CHOICE)
+        /* options that name a signal: signal=, signals= (its first item),
+         * rpm= of the maps (a speed signal) */
+        if (o && o->type == OPT_TEXT && (!strcmp(key, "signal") || !strcmp(key, "signals") ||
+                                         (!strcmp(key, "rpm") && strcmp(c->name, "import") &&
+                                          strcmp(c->name, "plot"))))
+            add_signal_names();
+        else if (o && o->type == OPT_CHOICE)
             for (const char *const *w = o->choices; *w; w++)
                 add_candidate(*w);
         else if (o && o->type == OPT_PARAM)
@@ -230,7 +253,6 @@ static void history_close(void)
 
 /* ---- the loop -------------------------------------------------------- */
 
-static gs_ctx *shell_ctx;
 static sigset_t unblocked_mask;   /* the mask while commands run */
 
 static void on_line(char *line)
