@@ -48,6 +48,29 @@ static void options(const char *head, const opt_def *opts)
     printf(".PD\n.RE\n");
 }
 
+/* A command's details: running text, except lines that start with blanks
+ * (a summary's layout, a table's columns), which keep their lines and
+ * spacing in a no-fill block of their own. */
+static void details(const char *s)
+{
+    int verbatim = 0;
+    while (*s) {
+        const char *end = strchr(s, '\n');
+        size_t len = end ? (size_t)(end - s) : strlen(s);
+        int indented = s[0] == ' ';
+        if (indented != verbatim) {
+            printf(indented ? ".nf\n" : ".fi\n");
+            verbatim = indented;
+        }
+        char line[1024];
+        snprintf(line, sizeof line, "%.*s\n", (int)len, s);
+        roff(line);
+        s += len + (end != NULL);
+    }
+    if (verbatim)
+        printf(".fi\n");
+}
+
 static void commands(void)
 {
     for (int i = 0; command_table[i]; i++) {
@@ -57,8 +80,7 @@ static void commands(void)
         printf("\n");
         roff(c->summary);
         printf(".\n");
-        roff(c->details);
-        printf("\n");
+        details(c->details);
         options(NULL, c->opts);
         const opt_def *opts;
         char names[512], head[600];
