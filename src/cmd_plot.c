@@ -20,6 +20,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -106,11 +107,19 @@ int plot_open(plot_job *j)
     if (file) {
         if (!file[0])
             return cmd_fail(ctx, "plot %s: file= needs a path", kind);
+        /* the picture is PNG data: a name that says otherwise would lie */
+        size_t fl = strlen(file);
+        if (fl < 4 || strcasecmp(file + fl - 4, ".png") != 0)
+            return cmd_fail(ctx, "plot %s: file= must end in .png (the pictures are PNG), got '%s'", kind, file);
         str_copy(j->path, file, sizeof j->path);
     } else {
-        /* the output directory is made when missing (its parent must exist) */
+        /* the output directory is made when missing (its parent must
+         * exist), and the user is told: a directory appearing unasked, at
+         * the root of the filesystem perhaps, is a surprise */
         const char *dir = params_text(&s->params, P_OUTDIR);
-        if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        if (mkdir(dir, 0777) == 0)
+            fprintf(ctx->out, "plot: made the directory '%s' for the pictures (outdir)\n", dir);
+        else if (errno != EEXIST)
             return cmd_fail(ctx, "plot %s: cannot make the directory '%s': %s", kind, dir, strerror(errno));
         snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
     }
