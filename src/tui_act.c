@@ -28,12 +28,10 @@ static double wall_now(void)
 
 void tui_say(tui_state *t, int cls, const char *fmt, ...)
 {
-    char buf[2048];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    tui_log_vaddf(&t->log, cls, fmt, ap);
     va_end(ap);
-    tui_log_add(&t->log, cls, buf);
 }
 
 /* Run a command line as the shell would, its words in the log. */

@@ -77,14 +77,19 @@ void tui_log_add(tui_log *l, int cls, const char *text)
     }
 }
 
-void tui_log_addf(tui_log *l, int cls, const char *fmt, ...)
+void tui_log_vaddf(tui_log *l, int cls, const char *fmt, va_list ap)
 {
     char buf[2048];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    tui_log_add(l, cls, buf);
+}
+
+void tui_log_addf(tui_log *l, int cls, const char *fmt, ...)
+{
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    tui_log_vaddf(l, cls, fmt, ap);
     va_end(ap);
-    tui_log_add(l, cls, buf);
 }
 
 const tui_log_line *tui_log_get(const tui_log *l, int i)

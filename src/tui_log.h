@@ -9,6 +9,8 @@
 #ifndef TUI_LOG_H
 #define TUI_LOG_H
 
+#include <stdarg.h>
+
 #include <stdio.h>
 
 enum tui_log_class { LOG_OUT, LOG_ERR, LOG_ECHO, LOG_INFO };
@@ -36,6 +38,7 @@ void tui_log_free(tui_log *l);
 /* One or more lines (split at '\n'). */
 void tui_log_add(tui_log *l, int cls, const char *text);
 void tui_log_addf(tui_log *l, int cls, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void tui_log_vaddf(tui_log *l, int cls, const char *fmt, va_list ap) __attribute__((format(printf, 3, 0)));
 
 /* The i-th line, 0 the oldest kept. */
 const tui_log_line *tui_log_get(const tui_log *l, int i);
