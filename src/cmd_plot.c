@@ -147,6 +147,7 @@ int plot_open(plot_job *j)
         return cmd_fail(ctx, "plot: %s", j->e.msg);
     }
     j->opened = 1;
+    j->font = j->width >= 1000 ? 13 : 10;
     return GS_OK;
 }
 
@@ -177,10 +178,193 @@ int plot_set_text(plot_job *j, const char *what, const char *text)
     return plot_gp(j, "set %s %s noenhanced\n", what, q);
 }
 
+/* ---- layout: the plot area, labels, titles --------------------------------- */
+
+int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, double x1, double y0,
+               double y1)
+{
+    /* gnuplot's pixel of screen fraction f is f * (size - 1) */
+    j->framed = 1;
+    j->px0 = l * (j->width - 1), j->px1 = r * (j->width - 1);
+    j->py0 = b * (j->height - 1), j->py1 = t * (j->height - 1);
+    j->x0 = x0, j->x1 = x1, j->y0 = y0, j->y1 = y1;
+    return plot_gp(j, "set lmargin at screen %.6g\nset rmargin at screen %.6g\nset bmargin at screen %.6g\n"
+                   "set tmargin at screen %.6g\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\n", l, r, b, t,
+                   x0, x1, y0, y1);
+}
+
+double plot_px(const plot_job *j, double x)
+{
+    return j->px0 + (x - j->x0) / (j->x1 - j->x0) * (j->px1 - j->px0);
+}
+
+double plot_py(const plot_job *j, double y)
+{
+    return j->py0 + (y - j->y0) / (j->y1 - j->y0) * (j->py1 - j->py0);
+}
+
+double plot_ydata(const plot_job *j, double py)
+{
+    return j->y0 + (py - j->py0) / (j->py1 - j->py0) * (j->y1 - j->y0);
+}
+
+static void text_box(double px, double py, char al, size_t n, double pt, double b[4])
+{
+    double w = (double)n * PLOT_CHAR_W * pt, h = PLOT_CHAR_H * pt;
+    b[0] = al == 'l' ? px : al == 'r' ? px - w : px - w / 2;
+    b[1] = b[0] + w;
+    b[2] = py - h / 2;
+    b[3] = py + h / 2;
+}
+
+int plot_label_free(const plot_job *j, double px, double py, char al, size_t n, double pt, double pad)
+{
+    double b[4];
+    text_box(px, py, al, n, pt, b);
+    if (b[0] < j->px0 + pad || b[1] > j->px1 - pad || b[2] < j->py0 + pad || b[3] > j->py1 - pad)
+        return 0;
+    for (int i = 0; i < j->nlabels; i++) {
+        const plot_label *o = &j->labels[i];
+        if (o->screen || !strcmp(o->role, "title"))
+            continue;
+        double c[4];
+        text_box(plot_px(j, o->x), plot_py(j, o->y), o->align, strlen(o->text), o->font, c);
+        if (b[0] < c[1] + pad && c[0] < b[1] + pad && b[2] < c[3] + pad && c[2] < b[3] + pad)
+            return 0;
+    }
+    return 1;
+}
+
+void plot_label_record(plot_job *j, const char *role, const char *text, double x, double y, int screen,
+                         char al, double pt, double rot)
+{
+    if (j->nlabels == PLOT_MAX_LABELS)
+        return;
+    plot_label *l = &j->labels[j->nlabels++];
+    str_copy(l->text, text, sizeof l->text);
+    l->x = x, l->y = y, l->screen = screen, l->align = al, l->font = pt, l->rot = rot, l->role = role;
+}
+
+int plot_label_add(plot_job *j, const char *role, const char *text, double x, double y, int screen, char al,
+                   double pt, const char *extra)
+{
+    char q[400];
+    if (plot_quote(j, q, sizeof q, text) != GS_OK)
+        return GS_ERR;
+    plot_label_record(j, role, text, x, y, screen, al, pt, 0);
+    return plot_gp(j, "set label %d %s at %s%.12g,%s%.12g %s front font ',%.3g' noenhanced %s\n", j->nlabels + 200,
+                   q, screen ? "screen " : "", x, screen ? "screen " : "", y,
+                   al == 'l' ? "left" : al == 'r' ? "right" : "center", pt, extra ? extra : "");
+}
+
+int plot_title(plot_job *j, const char *text)
+{
+    /* the title is centred over the plot area: what fits is twice the
+     * distance from that centre to the nearer edge (automatic margins:
+     * about 10 cells a side) */
+    double cw = PLOT_CHAR_W * j->font;
+    double half = j->framed ? fmin(0.5 * (j->px0 + j->px1), j->width - 0.5 * (j->px0 + j->px1))
+                            : 0.5 * j->width - 10 * cw;
+    size_t fit = (size_t)fmax(12, 2 * half / cw - 2);
+    char expr[1600] = "", line[600] = "", q[700], widest[128] = "";
+    size_t longest = 0;
+    const char *p = text;
+    while (*p) {
+        /* the longest head of p, cut after a ", " or " | ", that fits */
+        size_t n = strlen(p), cut = n;
+        if (n > fit) {
+            /* the last " | " (between the session and the view) when it
+             * leaves a fair line, else the last ", " */
+            size_t bar = 0;
+            cut = 0;
+            for (size_t k = 1; k < n && k <= fit; k++) {
+                if ((p[k] == ',' && p[k + 1] == ' ') || (p[k] == ' ' && p[k + 1] == '|'))
+                    cut = k + 1;
+                if (p[k] == ' ' && p[k + 1] == '|')
+                    bar = k + 1;
+            }
+            if (bar > fit / 3)
+                cut = bar;
+            if (!cut)
+                for (cut = fit; cut < n && p[cut] != ' '; cut++)
+                    ;
+        }
+        size_t keep = cut;
+        while (keep && p[keep - 1] == ' ')
+            keep--;
+        snprintf(line, sizeof line, "%.*s", (int)(keep < 590 ? keep : 590), p);
+        if (plot_quote(j, q, sizeof q, line) != GS_OK)
+            return GS_ERR;
+        size_t used = strlen(expr);
+        snprintf(expr + used, sizeof expr - used, "%s%s", used ? ".\"\\n\"." : "", q);
+        if (strlen(line) > longest) {
+            longest = strlen(line);
+            str_copy(widest, line, sizeof widest);
+        }
+        p += cut;
+        while (*p == ' ' || *p == '|')
+            p++;
+        j->title_lines++;
+    }
+    plot_label_record(j, "title", widest, 0, 0, 1, 'c', j->font, 0);
+    return plot_gp(j, "set title %s noenhanced\n", expr);
+}
+
+void plot_span(char *buf, size_t n, double a, double b, double fs, const char *unit)
+{
+    /* the span of samples a .. b stands for a .. b + 1/fs: an end is
+     * shown rounded only when the rounded value is within a sample of it */
+    double v[2] = {a, b};
+    char t[2][32];
+    for (int i = 0; i < 2; i++) {
+        double r = v[i];
+        char g[32];
+        for (int d = 1; d <= 12; d++) {
+            snprintf(g, sizeof g, "%.*g", d, v[i]);
+            r = atof(g);
+            if (!(fs > 0) || fabs(r - v[i]) < 0.5 / fs || (i == 1 && r > v[i] && r - v[i] < 1.0001 / fs))
+                break;
+        }
+        snprintf(t[i], sizeof t[i], "%s", g);
+    }
+    snprintf(buf, n, "%s .. %s %s", t[0], t[1], unit);
+}
+
+/* GEARSCOPE_PLOT_LAYOUT=FILE: gnuplot itself appends to FILE its plot
+ * area, character cell and ranges (GPVAL_*), then every label as placed,
+ * for tests/layout.exp to check the layout against gnuplot's geometry. */
+static int layout_report(plot_job *j)
+{
+    const char *file = getenv("GEARSCOPE_PLOT_LAYOUT");
+    if (!file || !*file)
+        return GS_OK;
+    char q[2400];
+    if (gp_quote_path(q, sizeof q, file, &j->e) != GS_OK)
+        return GS_ERR;
+    int rc = plot_gp(j, "set print %s append\nprint 'kind %s %d %d %.3g'\n"
+                     "print sprintf('term %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g', "
+                     "GPVAL_TERM_XSIZE*1.0/GPVAL_TERM_SCALE, GPVAL_TERM_YSIZE*1.0/GPVAL_TERM_SCALE, "
+                     "GPVAL_TERM_HCHAR*1.0/GPVAL_TERM_SCALE, GPVAL_TERM_VCHAR*1.0/GPVAL_TERM_SCALE, "
+                     "GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, GPVAL_TERM_YMIN, GPVAL_TERM_YMAX)\n"
+                     "print sprintf('range %%.12g %%.12g %%.12g %%.12g', GPVAL_X_MIN, GPVAL_X_MAX, "
+                     "GPVAL_Y_MIN, GPVAL_Y_MAX)\n", q, j->kind, j->width, j->height, j->font);
+    for (int i = 0; i < j->nlabels && rc == GS_OK; i++) {
+        const plot_label *l = &j->labels[i];
+        char t[400];
+        if (plot_quote(j, t, sizeof t, l->text) != GS_OK)
+            return GS_ERR;
+        rc = plot_gp(j, "print 'label %s %s %.12g %.12g %c %.3g %.3g %zu '.%s\n", l->role,
+                     l->screen ? "screen" : "first", l->x, l->y, l->align, l->font, l->rot, strlen(l->text), t);
+    }
+    return rc == GS_OK ? plot_gp(j, "set print\n") : rc;
+}
+
 /* Wait for gnuplot's confirmation, move the picture into place. */
 static int plot_end(plot_job *j, int rc)
 {
     gs_ctx *ctx = j->ctx;
+    if (rc == GS_OK)
+        rc = layout_report(j);
     if (rc == GS_OK)
         rc = gp_sync(j->gp, &j->e);
     gp_close(j->gp);
@@ -204,6 +388,13 @@ int plot_send_doubles(plot_job *j, const double *v, size_t n)
 }
 
 /* ---- titles -------------------------------------------------------------- */
+
+double plot_view_fs(const gs_session *s, const view_meta *m)
+{
+    if (m->per_sample)
+        return 1;
+    return m->from_run ? s->signals.fs : s->imported.fs;
+}
 
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
 {

@@ -54,46 +54,99 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
         if (isfinite(val) && val > top)
             top = val;
     }
-    char head[256], title[600], ylab[160], unit[96], q[400];
+    char head[256], title[600], ylab[160], unit[96], span[96];
     plot_title_head(s, m, head, sizeof head);
     value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
-    snprintf(title, sizeof title, "%s | %s of %s, %.6g .. %.6g %s, %s, bins %.4g %s%s", head, what,
-             m->signal, m->from, m->to, time_unit(m), window_name(sp->opts.window), sp->df, xunit,
-             sp->segments > 1 ? ", averaged" : "");
+    plot_span(span, sizeof span, m->from, m->to, plot_view_fs(s, m), time_unit(m));
+    snprintf(title, sizeof title, "%s | %s of %s, %s, %s, bins %.4g %s%s", head, what, m->signal, span,
+             window_name(sp->opts.window), sp->df, xunit, sp->segments > 1 ? ", averaged" : "");
     snprintf(ylab, sizeof ylab, "%s [%s]",
              sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
              : sp->opts.scale == SCALE_POWER ? "power" : "power spectral density", unit);
     char xl[64];
-    snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
-    int rc = plot_set_text(j, "title", title);
+    if (!strcmp(xunit, "order"))
+        snprintf(xl, sizeof xl, "order of the pinion shaft");
+    else
+        snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
+    int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", ylab);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xl);
+    /* a fixed plot area, so that the labels can be placed in pixels: room
+     * for the y tics and label, the x tics and label, the title's lines,
+     * and above the highest peak three rows of labels */
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = j->width >= 1000 ? 10 : 8;
+    double llh = PLOT_CHAR_H * lpt, W = j->width - 1, H = j->height - 1;
+    double fl = 11 * cw / W, fr = 1 - 3 * cw / W, fb = 3.6 * lh / H, ft = 1 - (j->title_lines + 1.2) * lh / H;
+    double y0 = db && isfinite(top) ? top - 100 : 0, headroom = 0.5 * llh + 3.2 * llh;
+    if (!isfinite(top) || (!db && !(top > 0)))
+        top = db ? 0 : 1;
+    double hp = (ft - fb) * H, y1 = y0 + (top - y0) * hp / fmax(hp - headroom, 0.3 * hp);
     if (rc == GS_OK)
-        rc = plot_gp(j, "set xrange [%.12g:%.12g]\n", buf[0], buf[2 * (pts - 1)]);
-    if (rc == GS_OK && db && isfinite(top))
-        rc = plot_gp(j, "set yrange [%.12g:%.12g]\n", top - 100, top + 5);
-    else if (rc == GS_OK)
-        rc = plot_gp(j, "set yrange [0:%.12g]\n", isfinite(top) && top > 0 ? 1.12 * top : 1);
-    /* the labelled peaks of this very spectrum */
-    int labels = 0;
+        rc = plot_frame(j, fl, fr, fb, ft, buf[0], buf[2 * (pts - 1)], y0, y1);
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set format y '%%.4g'\n");
+    /* the labelled peaks of this very spectrum, strongest first: each
+     * label goes above its peak, centred or to one side, raised row by row
+     * until it is clear of the frame, of every label placed before it and
+     * of the curve under it; a label that finds no place is dropped (the
+     * peaks table lists them all) */
+    /* each placed label: its box, its peak's x, whether a leader joins them */
+    double boxes[12][6];
+    int nbox = 0;
     if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
         for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
             const spectral_peak *p = &v->peaks[i];
-            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)])
+            double val = display_value(p->value, sp->opts.scale, db, m->ref);
+            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)] || !isfinite(val) || val < y0)
                 continue;
             char text[160];
             snprintf(text, sizeof text, "%s%s%.5g %s", p->label, p->label[0] ? " " : "", p->freq, xunit);
-            if (plot_quote(j, q, sizeof q, text) != GS_OK) {
-                rc = GS_ERR;
-                break;
+            size_t len = strlen(text);
+            double px = plot_px(j, p->freq), py = plot_py(j, val), w = len * PLOT_CHAR_W * lpt;
+            rc = plot_gp(j, "set label %d '' at %.12g,%.12g front point pt 7 ps 0.6 lc rgb '#b2182b'\n",
+                         (int)i + 1, p->freq, val);
+            int placed = 0;
+            for (double ly = py + 0.4 * llh + 0.5 * llh; !placed && ly + 0.5 * llh <= j->py1; ly += 0.5 * llh) {
+                static const char aligns[3] = {'c', 'l', 'r'};
+                for (int a = 0; a < 3 && !placed; a++) {
+                    double ax = aligns[a] == 'l' ? px - 1.5 * cw : aligns[a] == 'r' ? px + 1.5 * cw : px;
+                    if (!plot_label_free(j, ax, ly, aligns[a], len, lpt, 2))
+                        continue;
+                    /* the curve under the box stays below it */
+                    double bx0 = aligns[a] == 'l' ? ax : aligns[a] == 'r' ? ax - w : ax - w / 2, under = -INFINITY;
+                    for (size_t c = 0; c < pts; c++) {
+                        double cx = plot_px(j, buf[2 * c]);
+                        if (cx >= bx0 - 2 && cx <= bx0 + w + 2 && isfinite(buf[2 * c + 1]))
+                            under = fmax(under, plot_py(j, buf[2 * c + 1]));
+                    }
+                    if (under > ly - 0.5 * llh - 2)
+                        continue;
+                    /* its leader crosses no label, no leader crosses it */
+                    int raised = ly - 0.5 * llh > py + 0.9 * llh, clash = 0;
+                    for (int b = 0; b < nbox && !clash; b++) {
+                        const double *o = boxes[b];
+                        clash = (raised && px > o[0] - 2 && px < o[1] + 2 && o[3] > py && o[2] < ly)
+                                || (o[5] && o[4] > bx0 - 2 && o[4] < bx0 + w + 2 && ly - 0.5 * llh < o[2]);
+                    }
+                    if (clash)
+                        continue;
+                    if (nbox < 12) {
+                        double *o = boxes[nbox++];
+                        o[0] = bx0, o[1] = bx0 + w, o[2] = ly - 0.5 * llh, o[3] = ly + 0.5 * llh;
+                        o[4] = px, o[5] = raised;
+                    }
+                    double lx = j->x0 + (ax - j->px0) / (j->px1 - j->px0) * (j->x1 - j->x0);
+                    rc = plot_label_add(j, "peak", text, lx, plot_ydata(j, ly), 0, aligns[a], lpt,
+                                        "tc rgb '#000000'");
+                    if (rc == GS_OK && raised)
+                        rc = plot_gp(j, "set arrow %d from %.12g,%.12g to %.12g,%.12g nohead front lw 0.6 "
+                                     "lc rgb '#b2182b'\n", (int)i + 1, p->freq, val, p->freq,
+                                     plot_ydata(j, ly - 0.5 * llh - 1));
+                    placed = 1;
+                }
             }
-            double val = display_value(p->value, sp->opts.scale, db, m->ref);
-            rc = plot_gp(j, "set label %d %s at %.12g,%.12g left offset 0.6,0.4 rotate by 35 front font ',%d' "
-                    "noenhanced point pt 7 ps 0.6 lc rgb '#b2182b'\n", (int)i + 1, q, p->freq, val,
-                    j->width >= 1000 ? 10 : 8);
-            labels++;
         }
     }
     if (rc == GS_OK)
@@ -102,7 +155,6 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
     if (rc == GS_OK)
         rc = plot_send_doubles(j, buf, 2 * pts);
     free(buf);
-    (void)labels;
     return rc;
 }
 

@@ -18,6 +18,19 @@ typedef struct plot_request {
 } plot_request;
 
 
+/* A text placed on the picture, kept so that GEARSCOPE_PLOT_LAYOUT can
+ * report it beside gnuplot's own geometry (docs/rendering.md, "Layout"). */
+#define PLOT_MAX_LABELS 96
+typedef struct plot_label {
+    char text[128];
+    double x, y;                /* its anchor: data (first) or screen 0..1 */
+    int screen;
+    char align;                 /* 'l', 'c', 'r'; vertically centred */
+    double font;                /* points */
+    double rot;                 /* degrees */
+    const char *role;           /* "peak", "legend", "crossing", ... */
+} plot_label;
+
 typedef struct plot_job {
     gs_ctx *ctx;
     const char *kind;
@@ -34,7 +47,47 @@ typedef struct plot_job {
     gs_err e;
     int own;                    /* e holds a whole message, not the driver's */
     double started;             /* wall clock, s */
+    /* the plot area when the kind fixed it (plot_frame): pixels from the
+     * picture's bottom left, and the data ranges set on it */
+    int framed;
+    double px0, px1, py0, py1, x0, x1, y0, y1;
+    double font;                /* the terminal's font, points */
+    plot_label labels[PLOT_MAX_LABELS];
+    int nlabels;
+    int title_lines;            /* what plot_title wrapped the title into */
 } plot_job;
+
+/* gnuplot's character cell per point of font (pngcairo: GPVAL_TERM_HCHAR
+ * and VCHAR are 11 and 20.2 px at 13 pt, 8 and 15.5 px at 10 pt): a
+ * label's box is its length in these cells, as gnuplot reckons it. */
+#define PLOT_CHAR_W 0.85
+#define PLOT_CHAR_H 1.56
+
+/* Fix the plot area at these screen fractions and its x and y ranges, so
+ * that labels can be placed in pixels before gnuplot draws. */
+int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, double x1, double y0,
+               double y1);
+/* Data to picture pixels in a framed job. */
+double plot_px(const plot_job *j, double x);
+double plot_py(const plot_job *j, double y);
+double plot_ydata(const plot_job *j, double py);
+/* Would a text of n characters at font pt, its anchor at pixel (px, py)
+ * aligned al, stay inside the plot area and clear of every label placed
+ * so far?  (pad: pixels kept free around it) */
+int plot_label_free(const plot_job *j, double px, double py, char al, size_t n, double pt, double pad);
+/* Set and record a label (the text is quoted here).  extra: more of the
+ * `set label` command (colour, point). */
+int plot_label_add(plot_job *j, const char *role, const char *text, double x, double y, int screen, char al,
+                   double pt, const char *extra);
+/* Record a label drawn some other way (rot: degrees). */
+void plot_label_record(plot_job *j, const char *role, const char *text, double x, double y, int screen, char al,
+                       double pt, double rot);
+/* The title, wrapped at ", " or " | " into lines that fit the picture's
+ * width in gnuplot's character cells. */
+int plot_title(plot_job *j, const char *text);
+/* "0.2 .. 1 s": a span of samples at rate fs, each end rounded to 4
+ * significant digits only when that moves it by less than one sample. */
+void plot_span(char *buf, size_t n, double a, double b, double fs, const char *unit);
 
 /* Open the job: the target path, the output directory made if needed, the
  * file checked, gnuplot started with the terminal set.  Each kind opens its
@@ -51,6 +104,8 @@ int plot_quote(plot_job *j, char *buf, size_t n, const char *s);
 /* set title/xlabel/... to text, noenhanced */
 int plot_set_text(plot_job *j, const char *what, const char *text);
 int plot_send_doubles(plot_job *j, const double *v, size_t n);
+/* The sampling rate of the signal a view came from (1 per sample). */
+double plot_view_fs(const gs_session *s, const view_meta *m);
 /* "paper: ecc 100 um, 1240 rpm, Tin 50 N m" for a run's view (its run's
  * parameters), "paper: imported FILE" for an imported one. */
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n);
