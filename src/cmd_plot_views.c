@@ -1,7 +1,8 @@
 /* cmd_plot_views.c - the pictures of the analysis views: spectra (line
  * plots of the maximum per pixel column, the labelled peaks annotated),
- * colour maps (stft, rpmmap, ordermap) and the waterfall (see cmd_plot.c
- * for the job they draw in). */
+ * colour maps (stft, rpmmap, ordermap) and the waterfall; and the
+ * computed stiffness and Campbell diagrams (see cmd_plot.c for the job
+ * they draw in, its labels and its layout report). */
 #define _POSIX_C_SOURCE 200809L
 #include "plot_job.h"
 #include "strutil.h"
@@ -413,4 +414,222 @@ int plot_kind_ordermap(plot_job *j)
     const analysis_views *v = &j->ctx->session->views;
     return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
                     "order", NULL, 0, NULL);
+}
+
+/* ---- stiffness and campbell ----------------------------------------------------------------- */
+
+/* A legend entry in the right margin: a short line in its style, then
+ * its text (recorded, so the layout test sees it outside the data). */
+static int legend_entry(plot_job *j, int *row, const char *text, const char *style, double pt)
+{
+    double lh = 1.25 * PLOT_CHAR_H * pt / (j->height - 1), cw = PLOT_CHAR_W * pt / (j->width - 1);
+    double y = j->py1 / (j->height - 1) - 0.5 * lh - (*row)++ * lh;
+    double x = j->px1 / (j->width - 1) + 1.5 * cw;
+    int rc = GS_OK;
+    if (style)
+        rc = plot_gp(j, "set arrow %d from screen %.6g,%.6g to screen %.6g,%.6g nohead %s\n", 100 + *row, x, y,
+                     x + 3 * cw, y, style);
+    return rc == GS_OK ? plot_label_add(j, "legend", text, x + (style ? 4 : 0) * cw, y, 1, 'l', pt, NULL) : rc;
+}
+
+int plot_kind_stiffness(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    gs_session *s = j->ctx->session;
+    stiffness_curves c;
+    if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
+        return plot_fail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
+             "module %.6g mm)", s->name, params_int(&s->params, P_Z1), params_int(&s->params, P_Z2),
+             params_num(&s->params, P_MODULE) * 1e3);
+    /* the legend in the right margin, clear of the x label and the data */
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < c.n; i++)
+        for (int r = 0; r < c.rows; r++)
+            lo = fmin(lo, c.k1[i][r] / 1e8), hi = fmax(hi, c.k1[i][r] / 1e8);
+    if (!(hi > lo))
+        lo -= 1, hi += 1;
+    double pad = 0.06 * (hi - lo), W = j->width - 1, H = j->height - 1;
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = 0.8 * j->font;
+    char names[MAX_ECC][64];
+    size_t widest = 0;
+    for (int i = 0; i < c.n; i++) {
+        snprintf(names[i], sizeof names[i], "ecc = %.6g um", c.ecc[i] * 1e6);
+        widest = strlen(names[i]) > widest ? strlen(names[i]) : widest;
+    }
+    int rc = plot_title(j, title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", "pinion angle [deg]");
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
+    if (rc == GS_OK)
+        rc = plot_frame(j, 11 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W, 3.6 * lh / H,
+                        1 - (j->title_lines + 1.2) * lh / H, 0, 360, lo - pad, hi + pad);
+    static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
+    char cmd[3072] = "plot ";
+    int row = 0;
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        char style[64];
+        snprintf(style, sizeof style, "lw 1.2 lc rgb '%s'", colours[i % 6]);
+        rc = legend_entry(j, &row, names[i], style, lpt);
+        size_t used = strlen(cmd);
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(%d) format='%%float64%%float64' "
+                 "using 1:($2/1e8) with lines %s notitle", i ? ", " : "", c.rows, style);
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set xtics 30\nunset key\n%s\n", cmd);
+    double *buf = malloc(2 * (size_t)c.rows * sizeof *buf);
+    if (!buf && rc == GS_OK)
+        rc = plot_fail(j, "plot stiffness: out of memory");
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        for (int r = 0; r < c.rows; r++) {
+            buf[2 * r] = c.angle_deg[r];
+            buf[2 * r + 1] = c.k1[i][r];
+        }
+        rc = plot_send_doubles(j, buf, 2 * (size_t)c.rows);
+    }
+    free(buf);
+    stiffness_curves_free(&c);
+    return rc;
+}
+
+int plot_kind_campbell(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    gs_session *s = j->ctx->session;
+    campbell_table c;
+    if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
+        return plot_fail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
+             "(drive %s)", s->name, params_int(&s->params, P_DRIVE) ? "speed" : "torque");
+    double lo = c.rpm_lo, hi = c.rpm_hi, top[CAMPBELL_LINES], f0[CAMPBELL_LINES];
+    campbell_lines(&c, hi, top);
+    campbell_lines(&c, lo, f0);
+    double ftop = 0;
+    for (int i = 0; i < c.modes.n_damped; i++)
+        ftop = fmax(ftop, c.modes.f_damped[i]);
+    ftop = fmax(1.3 * ftop, 1.05 * top[5]);
+    /* lines that coincide (fm1 = 3fm2 when z3 = 3 z2 ... ) are drawn once,
+     * under a joint name */
+    int first_of[CAMPBELL_LINES];
+    char names[CAMPBELL_LINES][64];
+    for (int i = 0; i < CAMPBELL_LINES; i++) {
+        first_of[i] = i;
+        for (int k = 0; k < i; k++)
+            if (first_of[k] == k && fabs(top[k] - top[i]) <= 1e-9 * fmax(fabs(top[k]), 1e-300)
+                && fabs(f0[k] - f0[i]) <= 1e-9 * fmax(fabs(top[k]), 1e-300)) {
+                first_of[i] = k;
+                break;
+            }
+        snprintf(names[i], sizeof names[i], "%s", campbell_line_names[i]);
+        if (first_of[i] != i) {
+            size_t used = strlen(names[first_of[i]]);
+            snprintf(names[first_of[i]] + used, sizeof names[0] - used, " = %s", campbell_line_names[i]);
+        }
+    }
+    /* the legend's width decides the right margin */
+    double lpt = j->font * 0.8, lcw = PLOT_CHAR_W * lpt, W = j->width - 1, H = j->height - 1;
+    char mode_names[DOF][64];
+    size_t widest = 0;
+    for (int i = 0; i < CAMPBELL_LINES; i++)
+        if (first_of[i] == i)
+            widest = strlen(names[i]) > widest ? strlen(names[i]) : widest;
+    for (int i = 0; i < c.modes.n_damped; i++) {
+        snprintf(mode_names[i], sizeof mode_names[i], "mode %.5g Hz, zeta %.3g", c.modes.f_damped[i],
+                 c.modes.zeta[i]);
+        widest = strlen(mode_names[i]) > widest ? strlen(mode_names[i]) : widest;
+    }
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font;
+    double fr = 1 - ((double)widest + 6.5) * lcw / W;
+    int rc = plot_title(j, title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", "pinion speed [rpm]");
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", "frequency [Hz]");
+    if (rc == GS_OK)
+        rc = plot_frame(j, 11 * cw / W, fr, 3.6 * lh / H, 1 - (j->title_lines + 1.2) * lh / H, lo, hi, 0, ftop);
+    if (rc == GS_OK)
+        rc = plot_gp(j, "unset key\n");
+    static const char *const colour[CAMPBELL_LINES] = {"#333333", "#666666", "#999999", "#1f4e99", "#4393c3",
+                                                       "#92c5de", "#b2182b", "#d6604d", "#f4a582"};
+    char style[CAMPBELL_LINES + DOF][64];
+    int row = 0;
+    for (int i = 0; i < CAMPBELL_LINES && rc == GS_OK; i++) {
+        /* the shaft lines lie low and flat: thicker and dark */
+        snprintf(style[i], sizeof style[i], "dt 1 lw %s lc rgb '%s'", i < 3 ? "2.5" : "1.8",
+                 colour[i]);
+        if (first_of[i] == i)
+            rc = legend_entry(j, &row, names[i], style[i], lpt);
+    }
+    for (int i = 0; i < c.modes.n_damped && rc == GS_OK; i++) {
+        snprintf(style[CAMPBELL_LINES + i], sizeof style[0], "dt 2 lw 2.5 lc rgb '#000000'");
+        rc = legend_entry(j, &row, mode_names[i], style[CAMPBELL_LINES + i], lpt);
+    }
+    /* the crossings of each excitation line with each mode in the range:
+     * a point, and its speed beside it, or in the legend when no room */
+    char unplaced[8][48];
+    int nun = 0, ncross = 0;
+    for (int i = 0; i < CAMPBELL_LINES && rc == GS_OK; i++) {
+        if (first_of[i] != i || !(top[i] > f0[i]))
+            continue;
+        for (int m = 0; m < c.modes.n_damped && rc == GS_OK; m++) {
+            double f = c.modes.f_damped[m], x = lo + (f - f0[i]) / (top[i] - f0[i]) * (hi - lo);
+            if (!(x >= lo && x <= hi && f <= ftop))
+                continue;
+            char text[48];
+            snprintf(text, sizeof text, "%.0f rpm", x);
+            rc = plot_gp(j, "set label %d '' at %.12g,%.12g front point pt 7 ps 1 lc rgb '#000000'\n",
+                         300 + ncross++, x, f);
+            double px = plot_px(j, x), py = plot_py(j, f), lp = 0.9 * lpt;
+            static const double dx[4] = {0.8, -0.8, 0.8, -0.8}, dy[4] = {-0.9, 0.9, 0.9, -0.9};
+            int placed = 0;
+            for (int k = 0; k < 4 && !placed && rc == GS_OK; k++) {
+                double ax = px + dx[k] * PLOT_CHAR_W * lp, ay = py + dy[k] * PLOT_CHAR_H * lp;
+                char al = dx[k] > 0 ? 'l' : 'r';
+                if (!plot_label_free(j, ax, ay, al, strlen(text), lp, 2))
+                    continue;
+                double lx = j->x0 + (ax - j->px0) / (j->px1 - j->px0) * (j->x1 - j->x0);
+                rc = plot_label_add(j, "crossing", text, lx, plot_ydata(j, ay), 0, al, lp, "tc rgb '#000000'");
+                placed = 1;
+            }
+            if (!placed && nun < 8)
+                snprintf(unplaced[nun++], sizeof unplaced[0], "%s x mode %d: %.0f rpm", campbell_line_names[i],
+                         m + 1, x);
+        }
+    }
+    if (ncross && rc == GS_OK)
+        rc = legend_entry(j, &row, "crossing (rpm)", "lw 0 lc rgb '#ffffff'", lpt);
+    if (rc == GS_OK && ncross)
+        rc = plot_gp(j, "set label 299 '' at screen %.6g,%.6g point pt 7 ps 1 lc rgb '#000000'\n",
+                     (j->px1 + 3 * lcw) / W, j->py1 / H - (row - 0.5) * 1.25 * PLOT_CHAR_H * lpt / H);
+    for (int k = 0; k < nun && rc == GS_OK; k++)
+        rc = legend_entry(j, &row, unplaced[k], NULL, lpt);
+    char cmd[3072] = "plot ";
+    int nl = CAMPBELL_LINES + c.modes.n_damped, drawn = 0;
+    for (int i = 0; i < nl; i++) {
+        if (i < CAMPBELL_LINES && first_of[i] != i)
+            continue;
+        size_t used = strlen(cmd);
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(2) format='%%float64%%float64' using 1:2 "
+                 "with lines %s notitle", drawn++ ? ", " : "", style[i]);
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "%s\n", cmd);
+    for (int i = 0; i < nl && rc == GS_OK; i++) {
+        if (i < CAMPBELL_LINES && first_of[i] != i)
+            continue;
+        double seg[4];
+        if (i < CAMPBELL_LINES) {
+            seg[0] = lo, seg[1] = f0[i], seg[2] = hi, seg[3] = top[i];
+        } else {
+            double f = c.modes.f_damped[i - CAMPBELL_LINES];
+            seg[0] = lo, seg[1] = f, seg[2] = hi, seg[3] = f;
+        }
+        rc = plot_send_doubles(j, seg, 4);
+    }
+    return rc;
 }
