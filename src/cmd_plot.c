@@ -173,6 +173,8 @@ int plot_quote(plot_job *j, char *buf, size_t n, const char *s)
 int plot_set_text(plot_job *j, const char *what, const char *text)
 {
     char q[1200];
+    if (strcmp(what, "title"))      /* for the layout report: no box, just what it says */
+        plot_label_record(j, "axis", text, 0, 0, 1, 'c', j->font, 0);
     if (plot_quote(j, q, sizeof q, text) != GS_OK)
         return GS_ERR;
     return plot_gp(j, "set %s %s noenhanced\n", what, q);
@@ -307,6 +309,7 @@ int plot_title(plot_job *j, const char *text)
         j->title_lines++;
     }
     plot_label_record(j, "title", widest, 0, 0, 1, 'c', j->font, 0);
+    plot_label_record(j, "heading", text, 0, 0, 1, 'c', j->font, 0);
     return plot_gp(j, "set title %s noenhanced\n", expr);
 }
 
@@ -468,6 +471,27 @@ static int set_yrange_of(plot_job *j, const double *xy, size_t k)
 
 /* ---- time -------------------------------------------------------------------- */
 
+/* The display scale of an SI unit for values up to maxabs: an engineering
+ * prefix that shows them as 0.1 .. 100 ("m" at 2e-5 is "um", 20); units
+ * with no SI base in front (rpm, deg, 1) stay as they are.  Only the
+ * picture is scaled: exports keep SI. */
+static double unit_prefix(const char *unit, double maxabs, char *out, size_t n)
+{
+    static const char *const bases[] = {"m", "N", "rad", "Pa", "W", "A", "V", "J", NULL};
+    size_t blen = strcspn(unit, "/ ^*");
+    int si = 0;
+    for (int i = 0; bases[i]; i++)
+        si |= strlen(bases[i]) == blen && !strncmp(unit, bases[i], blen);
+    snprintf(out, n, "%s", unit[0] ? unit : "1");
+    if (!si || !(maxabs > 0) || !isfinite(maxabs))
+        return 1;
+    int e3 = (int)floor((log10(maxabs) + 1) / 3);
+    e3 = e3 < -3 ? -3 : e3 > 1 ? 1 : e3;
+    static const char *const prefix[] = {"n", "u", "m", "", "k"};
+    snprintf(out, n, "%s%s", prefix[e3 + 3], unit);
+    return pow(10, 3 * e3);
+}
+
 int plot_kind_time(plot_job *j)
 {
     gs_session *s = j->ctx->session;
@@ -546,21 +570,29 @@ int plot_kind_time(plot_job *j)
     if (imported)
         str_copy(vm.origin, im->path, sizeof vm.origin);
     plot_title_head(s, &vm, head, sizeof head);
-    snprintf(title, sizeof title, "%s | time response, %.6g .. %.6g %s", head, t[i0], t[i1 - 1],
-             per_sample ? "samples" : "s");
+    char span[96];
+    plot_span(span, sizeof span, t[i0], t[i1 - 1], per_sample ? 1 : fs, per_sample ? "samples" : "s");
+    snprintf(title, sizeof title, "%s | time response, %s", head, span);
     int rc = plot_gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
     for (int c = 0; c < nc && rc == GS_OK; c++) {
-        char label[160];
-        snprintf(label, sizeof label, "%s [%s]", names[c], units[c][0] ? units[c] : "1");
+        char label[160], unit[64];
+        double maxabs = 0;
+        for (size_t i = i0; i < i1; i++)
+            if (isfinite(cols[c][i]))
+                maxabs = fmax(maxabs, fabs(cols[c][i]));
+        double scale = unit_prefix(units[c], maxabs, unit, sizeof unit);
+        snprintf(label, sizeof label, "%s [%s]", names[c], unit);
         rc = plot_set_text(j, "ylabel", label);
         if (rc == GS_OK && c == 0)
-            rc = plot_set_text(j, "title", title);
+            rc = plot_title(j, title);
         if (rc == GS_OK && c == nc - 1)
             rc = plot_set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
         if (rc == GS_OK)
             rc = plot_gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
                     c < nc - 1 ? "set format x ''" : "set format x '%g'", t[i0], t[i1 - 1]);
         size_t k = envelope(t, cols[c], i0, i1, cols_px, buf);
+        for (size_t i = 0; i < k; i++)
+            buf[2 * i + 1] /= scale;
         if (rc == GS_OK)
             rc = set_yrange_of(j, buf, k);
         if (rc == GS_OK)

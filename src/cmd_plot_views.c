@@ -279,6 +279,15 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
     return rc;
 }
 
+/* A tic step of 1, 2 or 5 times a power of ten giving about n tics. */
+static double plot_nice_step(double span, int n)
+{
+    if (!(span > 0))
+        return 1;
+    double raw = span / n, p = pow(10, floor(log10(raw))), f = raw / p;
+    return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
+}
+
 /* ---- waterfall ------------------------------------------------------------------------ */
 
 int plot_kind_waterfall(plot_job *j)
@@ -297,6 +306,18 @@ int plot_kind_waterfall(plot_job *j)
      * maximum of its bins (at most 400 per slice) */
     size_t n = k1 - k0, pts = n < 400 ? n : 400;
     double top = -INFINITY;
+    for (size_t i = 0; i < w->nx; i++)
+        for (size_t k = k0; k < k1; k++) {
+            double val = display_value(w->v[i * w->ny + k], w->opts.scale, db, m->ref);
+            if (isfinite(val) && val > top)
+                top = val;
+        }
+    double zlo = db ? top - 80 : 0, ztop = isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1;
+    if (!isfinite(zlo))
+        zlo = 0;
+    /* each slice a filled fence from the floor up to its spectrum, the
+     * maximum of its bins in each of at most 400 columns; pm3d depth
+     * ordering draws the far fences first, so that nearer ones hide them */
     int rc = plot_gp(j, "$wf << EOD\n");
     for (size_t i = 0; i < w->nx && rc == GS_OK; i++) {
         for (size_t c = 0; c < pts && rc == GS_OK; c++) {
@@ -305,9 +326,8 @@ int plot_kind_waterfall(plot_job *j)
                 if (w->v[i * w->ny + k] > w->v[i * w->ny + best])
                     best = k;
             double val = display_value(w->v[i * w->ny + best], w->opts.scale, db, m->ref);
-            if (isfinite(val) && val > top)
-                top = val;
-            rc = plot_gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i], isfinite(val) ? val : -1e300);
+            rc = plot_gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i],
+                         isfinite(val) && val > zlo ? val : zlo);
         }
         if (rc == GS_OK)
             rc = plot_gp(j, "\n");
@@ -323,18 +343,44 @@ int plot_kind_waterfall(plot_job *j)
     char xl[64];
     snprintf(xl, sizeof xl, "frequency [%s]", freq_unit(m));
     if (rc == GS_OK)
-        rc = plot_set_text(j, "title", title);
+        rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xl);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", v->wf_rpm ? "speed [rpm]" : "time [s]");
     if (rc == GS_OK)
         rc = plot_set_text(j, "zlabel", zl);
-    double zlo = db ? top - 80 : 0;
+    /* about five tics an axis, the labels pushed off the corner where the
+     * frequency and the time axes meet */
+    double f0 = w->y[k0], f1 = w->y[k1 - 1], y0 = fmin(w->x[0], w->x[w->nx - 1]);
+    double y1 = fmax(w->x[0], w->x[w->nx - 1]);
+    {
+        /* the data went as %.9g: ranges a little wider keep every slice in */
+        double py = y1 > y0 ? 0.02 * (y1 - y0) : 1e-6 * fabs(y0) + 1e-9;
+        y0 -= py, y1 += py;
+        f0 -= 1e-7 * (f1 - f0), f1 += 1e-7 * (f1 - f0);
+    }
     if (rc == GS_OK)
-        rc = plot_gp(j, "set hidden3d\nset view 62,28\nset xyplane 0\nset zlabel rotate parallel\n"
-                "set zrange [%.12g:%.12g]\nsplot $wf using 1:2:3 with lines lc rgb '#1f4e99' notitle\n",
-                zlo, isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1);
+        rc = plot_gp(j, "set view 62,28\nset xyplane 0\nset zlabel rotate parallel\nset grid\n"
+                     "set xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nset zrange [%.12g:%.12g]\n"
+                     "set xtics %.12g offset 0,-0.6\nset ytics %.12g offset 1.5,-0.3\nset ztics %.12g\n"
+                     "set xlabel offset 0,-1.2\nset ylabel offset 3,-0.5\nset format z '%%.4g'\n"
+                     "set style fill solid 1.0 noborder\n",
+                     f0, f1, y0, y1, zlo, ztop, plot_nice_step(f1 - f0, 5), plot_nice_step(y1 - y0, 4),
+                     plot_nice_step(ztop - zlo, 5));
+    /* painter's order: from the farthest slice (the view looks from low
+     * y) to the nearest, each a white fence then its line, so that every
+     * nearer fence hides what lies behind it (hidden3d would mesh the
+     * slices into one surface, pm3d depth ordering would sort the fills
+     * but not the lines) */
+    int up = w->x[w->nx - 1] >= w->x[0];    /* slices along ascending y: the last is the farthest */
+    for (size_t k = 0; k < w->nx && rc == GS_OK; k++) {
+        size_t i = up ? w->nx - 1 - k : k;
+        rc = plot_gp(j, "%s$wf every :::%zu::%zu using 1:2:(%.12g):(%.12g):3 with zerrorfill fc rgb '#ffffff' "
+                     "lc rgb '#ffffff' notitle, $wf every :::%zu::%zu using 1:2:3 with lines lw 1.2 "
+                     "lc rgb '#1f4e99' notitle%s\n", k ? "" : "splot ", i, i, zlo, zlo, i, i,
+                     k + 1 < w->nx ? ", \\" : "");
+    }
     return rc;
 }
 
