@@ -182,12 +182,28 @@ int plot_set_text(plot_job *j, const char *what, const char *text)
 
 /* ---- layout: the plot area, labels, titles --------------------------------- */
 
+void plot_hmargins(plot_job *j, double l, double r)
+{
+    /* the right margin holds a legend (at most 40 %): the left one gives way */
+    if (r - l < 0.34)
+        l = fmax(0.02, r - 0.34);
+    j->hknown = 1;
+    j->px0 = l * (j->width - 1), j->px1 = r * (j->width - 1);
+}
+
 int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, double x1, double y0,
                double y1)
 {
+    /* a small picture keeps a third of itself for the plot: the margins
+     * shrink in proportion (gnuplot refuses a canvas with no plot area) */
+    plot_hmargins(j, l, r);
+    l = j->px0 / (j->width - 1), r = j->px1 / (j->width - 1);
+    if (t - b < 0.34) {
+        double k = 0.66 / (b + 1 - t);
+        b *= k, t = 1 - (1 - t) * k;
+    }
     /* gnuplot's pixel of screen fraction f is f * (size - 1) */
     j->framed = 1;
-    j->px0 = l * (j->width - 1), j->px1 = r * (j->width - 1);
     j->py0 = b * (j->height - 1), j->py1 = t * (j->height - 1);
     j->x0 = x0, j->x1 = x1, j->y0 = y0, j->y1 = y1;
     return plot_gp(j, "set lmargin at screen %.6g\nset rmargin at screen %.6g\nset bmargin at screen %.6g\n"
@@ -265,8 +281,8 @@ int plot_title(plot_job *j, const char *text)
      * distance from that centre to the nearer edge (automatic margins:
      * about 10 cells a side) */
     double cw = PLOT_CHAR_W * j->font;
-    double half = j->framed ? fmin(0.5 * (j->px0 + j->px1), j->width - 0.5 * (j->px0 + j->px1))
-                            : 0.5 * j->width - 10 * cw;
+    double half = j->hknown ? fmin(0.5 * (j->px0 + j->px1), j->width - 1 - 0.5 * (j->px0 + j->px1))
+                            : 0.5 * j->width - fmin(10 * cw, 0.2 * j->width);
     size_t fit = (size_t)fmax(12, 2 * half / cw - 2);
     char expr[1600] = "", line[600] = "", q[700], widest[128] = "";
     size_t longest = 0;
@@ -287,6 +303,10 @@ int plot_title(plot_job *j, const char *text)
             }
             if (bar > fit / 3)
                 cut = bar;
+            /* no such break: the last space that fits, else the first */
+            for (size_t k = fit; !cut && k > 0; k--)
+                if (p[k] == ' ')
+                    cut = k;
             if (!cut)
                 for (cut = fit; cut < n && p[cut] != ' '; cut++)
                     ;

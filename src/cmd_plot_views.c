@@ -69,6 +69,10 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
         snprintf(xl, sizeof xl, "order of the pinion shaft");
     else
         snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = j->width >= 1000 ? 10 : 8;
+    double llh = PLOT_CHAR_H * lpt, W = j->width - 1, H = j->height - 1;
+    double fl = 9.5 * cw / W, fr = 1 - 3 * cw / W;
+    plot_hmargins(j, fl, fr);
     int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", ylab);
@@ -77,9 +81,7 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
     /* a fixed plot area, so that the labels can be placed in pixels: room
      * for the y tics and label, the x tics and label, the title's lines,
      * and above the highest peak three rows of labels */
-    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = j->width >= 1000 ? 10 : 8;
-    double llh = PLOT_CHAR_H * lpt, W = j->width - 1, H = j->height - 1;
-    double fl = 11 * cw / W, fr = 1 - 3 * cw / W, fb = 3.6 * lh / H, ft = 1 - (j->title_lines + 1.2) * lh / H;
+    double fb = 3.6 * lh / H, ft = 1 - (j->title_lines + 1.2) * lh / H;
     double y0 = db && isfinite(top) ? top - 100 : 0, headroom = 0.5 * llh + 3.2 * llh;
     if (!isfinite(top) || (!db && !(top > 0)))
         top = db ? 0 : 1;
@@ -244,7 +246,7 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
              : map->opts.scale == SCALE_RMS ? "amplitude (rms)" : map->opts.scale == SCALE_POWER ? "power"
              : "psd", unit);
     double dx = (xhi - xlo) / (double)(nx - 1), dy = map->y[1] - map->y[0];
-    int rc = plot_set_text(j, "title", title);
+    int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xlabel);
     if (rc == GS_OK)
@@ -464,6 +466,18 @@ int plot_kind_ordermap(plot_job *j)
 
 /* ---- stiffness and campbell ----------------------------------------------------------------- */
 
+/* The legend's font: 0.8 of the picture's, smaller when `rows` entries of
+ * `widest` characters would take more than 40 % of the width or more than
+ * the height beside the plot (small pictures). */
+static double legend_font(const plot_job *j, size_t widest, int rows)
+{
+    double pt = 0.8 * j->font, W = j->width - 1;
+    double hi = j->height - 1 - ((j->title_lines ? j->title_lines : 2) + 1.2) * PLOT_CHAR_H * j->font;
+    pt = fmin(pt, 0.4 * W / (((double)widest + 6.5) * PLOT_CHAR_W));
+    pt = fmin(pt, hi / (rows * 1.25 * PLOT_CHAR_H));
+    return fmax(pt, 3);
+}
+
 /* A legend entry in the right margin: a short line in its style, then
  * its text (recorded, so the layout test sees it outside the data). */
 static int legend_entry(plot_job *j, int *row, const char *text, const char *style, double pt)
@@ -498,20 +512,22 @@ int plot_kind_stiffness(plot_job *j)
     if (!(hi > lo))
         lo -= 1, hi += 1;
     double pad = 0.06 * (hi - lo), W = j->width - 1, H = j->height - 1;
-    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = 0.8 * j->font;
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt;
     char names[MAX_ECC][64];
     size_t widest = 0;
     for (int i = 0; i < c.n; i++) {
         snprintf(names[i], sizeof names[i], "ecc = %.6g um", c.ecc[i] * 1e6);
         widest = strlen(names[i]) > widest ? strlen(names[i]) : widest;
     }
+    lpt = legend_font(j, widest, c.n);
+    plot_hmargins(j, 9.5 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W);
     int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", "pinion angle [deg]");
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
     if (rc == GS_OK)
-        rc = plot_frame(j, 11 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W, 3.6 * lh / H,
+        rc = plot_frame(j, 9.5 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W, 3.6 * lh / H,
                         1 - (j->title_lines + 1.2) * lh / H, 0, 360, lo - pad, hi + pad);
     static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
     char cmd[3072] = "plot ";
@@ -578,26 +594,30 @@ int plot_kind_campbell(plot_job *j)
         }
     }
     /* the legend's width decides the right margin */
-    double lpt = j->font * 0.8, lcw = PLOT_CHAR_W * lpt, W = j->width - 1, H = j->height - 1;
+    double W = j->width - 1, H = j->height - 1;
+    int rows = 2;
     char mode_names[DOF][64];
     size_t widest = 0;
     for (int i = 0; i < CAMPBELL_LINES; i++)
         if (first_of[i] == i)
-            widest = strlen(names[i]) > widest ? strlen(names[i]) : widest;
+            widest = strlen(names[i]) > widest ? strlen(names[i]) : widest, rows++;
     for (int i = 0; i < c.modes.n_damped; i++) {
+        rows++;
         snprintf(mode_names[i], sizeof mode_names[i], "mode %.5g Hz, zeta %.3g", c.modes.f_damped[i],
                  c.modes.zeta[i]);
         widest = strlen(mode_names[i]) > widest ? strlen(mode_names[i]) : widest;
     }
     double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font;
+    double lpt = legend_font(j, widest, rows), lcw = PLOT_CHAR_W * lpt;
     double fr = 1 - ((double)widest + 6.5) * lcw / W;
+    plot_hmargins(j, 9.5 * cw / W, fr);
     int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", "pinion speed [rpm]");
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", "frequency [Hz]");
     if (rc == GS_OK)
-        rc = plot_frame(j, 11 * cw / W, fr, 3.6 * lh / H, 1 - (j->title_lines + 1.2) * lh / H, lo, hi, 0, ftop);
+        rc = plot_frame(j, 9.5 * cw / W, fr, 3.6 * lh / H, 1 - (j->title_lines + 1.2) * lh / H, lo, hi, 0, ftop);
     if (rc == GS_OK)
         rc = plot_gp(j, "unset key\n");
     static const char *const colour[CAMPBELL_LINES] = {"#333333", "#666666", "#999999", "#1f4e99", "#4393c3",

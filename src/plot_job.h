@@ -49,7 +49,7 @@ typedef struct plot_job {
     double started;             /* wall clock, s */
     /* the plot area when the kind fixed it (plot_frame): pixels from the
      * picture's bottom left, and the data ranges set on it */
-    int framed;
+    int framed, hknown;         /* plot_frame ran; plot_hmargins ran */
     double px0, px1, py0, py1, x0, x1, y0, y1;
     double font;                /* the terminal's font, points */
     plot_label labels[PLOT_MAX_LABELS];
@@ -67,6 +67,9 @@ typedef struct plot_job {
  * that labels can be placed in pixels before gnuplot draws. */
 int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, double x1, double y0,
                double y1);
+/* Fix only the left and right edges (before the title, which is centred
+ * over the plot area); plot_frame then takes the same l and r. */
+void plot_hmargins(plot_job *j, double l, double r);
 /* Data to picture pixels in a framed job. */
 double plot_px(const plot_job *j, double x);
 double plot_py(const plot_job *j, double y);
