@@ -618,8 +618,9 @@ int plot_kind_campbell(plot_job *j)
         rc = plot_set_text(j, "ylabel", "frequency [Hz]");
     if (rc == GS_OK)
         rc = plot_frame(j, 9.5 * cw / W, fr, 3.6 * lh / H, 1 - (j->title_lines + 1.2) * lh / H, lo, hi, 0, ftop);
+    /* tics a good six cells apart, however narrow the plot */
     if (rc == GS_OK)
-        rc = plot_gp(j, "unset key\n");
+        rc = plot_gp(j, "unset key\nset xtics %.12g\n", plot_nice_step(hi - lo, (int)fmax(2, (j->px1 - j->px0) / (7 * cw))));
     static const char *const colour[CAMPBELL_LINES] = {"#333333", "#666666", "#999999", "#1f4e99", "#4393c3",
                                                        "#92c5de", "#b2182b", "#d6604d", "#f4a582"};
     char style[CAMPBELL_LINES + DOF][64];
