@@ -348,7 +348,7 @@ void plot_span(char *buf, size_t n, double a, double b, double fs, const char *u
             if (!(fs > 0) || fabs(r - v[i]) < 0.5 / fs || (i == 1 && r > v[i] && r - v[i] < 1.0001 / fs))
                 break;
         }
-        snprintf(t[i], sizeof t[i], "%s", g);
+        snprintf(t[i], sizeof t[i], "%.12g", r);  /* 10, not %.1g's 1e+01 */
     }
     snprintf(buf, n, "%s .. %s %s", t[0], t[1], unit);
 }
