@@ -253,6 +253,10 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
         rc = plot_set_text(j, "ylabel", ylabel);
     if (rc == GS_OK)
         rc = plot_set_text(j, "cblabel", cb);
+    /* clear of the colour bar's tic labels (a minus sign and 3 digits), in
+     * a margin made for it; a small picture keeps gnuplot's own margin */
+    if (rc == GS_OK && j->width >= 500)
+        rc = plot_gp(j, "set cblabel offset 1.5,0\nset rmargin 15\n");
     if (rc == GS_OK)
         rc = plot_gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
                 "5 '#fcfdbf')\nset palette maxcolors 48\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
