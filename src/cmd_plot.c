@@ -157,6 +157,7 @@ int plot_open(plot_job *j)
         return cmd_fail(ctx, "plot: %s", j->e.msg);
     }
     j->opened = 1;
+    j->font = j->width >= 1000 ? 13 : 10;
     return GS_OK;
 }
 
@@ -182,15 +183,221 @@ int plot_quote(plot_job *j, char *buf, size_t n, const char *s)
 int plot_set_text(plot_job *j, const char *what, const char *text)
 {
     char q[1200];
+    if (strcmp(what, "title"))      /* for the layout report: no box, just what it says */
+        plot_label_record(j, "axis", text, 0, 0, 1, 'c', j->font, 0);
     if (plot_quote(j, q, sizeof q, text) != GS_OK)
         return GS_ERR;
     return plot_gp(j, "set %s %s noenhanced\n", what, q);
+}
+
+/* ---- layout: the plot area, labels, titles --------------------------------- */
+
+void plot_hmargins(plot_job *j, double l, double r)
+{
+    /* the right margin holds a legend (at most 40 %): the left one gives way */
+    if (r - l < 0.34)
+        l = fmax(0.02, r - 0.34);
+    j->hknown = 1;
+    j->px0 = l * (j->width - 1), j->px1 = r * (j->width - 1);
+}
+
+int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, double x1, double y0,
+               double y1)
+{
+    /* a small picture keeps a third of itself for the plot: the margins
+     * shrink in proportion (gnuplot refuses a canvas with no plot area) */
+    plot_hmargins(j, l, r);
+    l = j->px0 / (j->width - 1), r = j->px1 / (j->width - 1);
+    if (t - b < 0.34) {
+        double k = 0.66 / (b + 1 - t);
+        b *= k, t = 1 - (1 - t) * k;
+    }
+    /* gnuplot's pixel of screen fraction f is f * (size - 1) */
+    j->framed = 1;
+    j->py0 = b * (j->height - 1), j->py1 = t * (j->height - 1);
+    j->x0 = x0, j->x1 = x1, j->y0 = y0, j->y1 = y1;
+    return plot_gp(j, "set lmargin at screen %.6g\nset rmargin at screen %.6g\nset bmargin at screen %.6g\n"
+                   "set tmargin at screen %.6g\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\n", l, r, b, t,
+                   x0, x1, y0, y1);
+}
+
+double plot_px(const plot_job *j, double x)
+{
+    return j->px0 + (x - j->x0) / (j->x1 - j->x0) * (j->px1 - j->px0);
+}
+
+double plot_py(const plot_job *j, double y)
+{
+    return j->py0 + (y - j->y0) / (j->y1 - j->y0) * (j->py1 - j->py0);
+}
+
+double plot_ydata(const plot_job *j, double py)
+{
+    return j->y0 + (py - j->py0) / (j->py1 - j->py0) * (j->y1 - j->y0);
+}
+
+static void text_box(double px, double py, char al, size_t n, double pt, double b[4])
+{
+    double w = (double)n * PLOT_CHAR_W * pt, h = PLOT_CHAR_H * pt;
+    b[0] = al == 'l' ? px : al == 'r' ? px - w : px - w / 2;
+    b[1] = b[0] + w;
+    b[2] = py - h / 2;
+    b[3] = py + h / 2;
+}
+
+int plot_label_free(const plot_job *j, double px, double py, char al, size_t n, double pt, double pad)
+{
+    double b[4];
+    text_box(px, py, al, n, pt, b);
+    if (b[0] < j->px0 + pad || b[1] > j->px1 - pad || b[2] < j->py0 + pad || b[3] > j->py1 - pad)
+        return 0;
+    for (int i = 0; i < j->nlabels; i++) {
+        const plot_label *o = &j->labels[i];
+        if (o->screen || !strcmp(o->role, "title"))
+            continue;
+        double c[4];
+        text_box(plot_px(j, o->x), plot_py(j, o->y), o->align, strlen(o->text), o->font, c);
+        if (b[0] < c[1] + pad && c[0] < b[1] + pad && b[2] < c[3] + pad && c[2] < b[3] + pad)
+            return 0;
+    }
+    return 1;
+}
+
+void plot_label_record(plot_job *j, const char *role, const char *text, double x, double y, int screen,
+                         char al, double pt, double rot)
+{
+    if (j->nlabels == PLOT_MAX_LABELS)
+        return;
+    plot_label *l = &j->labels[j->nlabels++];
+    str_copy(l->text, text, sizeof l->text);
+    l->x = x, l->y = y, l->screen = screen, l->align = al, l->font = pt, l->rot = rot, l->role = role;
+}
+
+int plot_label_add(plot_job *j, const char *role, const char *text, double x, double y, int screen, char al,
+                   double pt, const char *extra)
+{
+    char q[400];
+    if (plot_quote(j, q, sizeof q, text) != GS_OK)
+        return GS_ERR;
+    plot_label_record(j, role, text, x, y, screen, al, pt, 0);
+    return plot_gp(j, "set label %d %s at %s%.12g,%s%.12g %s front font ',%.3g' noenhanced %s\n", j->nlabels + 200,
+                   q, screen ? "screen " : "", x, screen ? "screen " : "", y,
+                   al == 'l' ? "left" : al == 'r' ? "right" : "center", pt, extra ? extra : "");
+}
+
+int plot_title(plot_job *j, const char *text)
+{
+    /* the title is centred over the plot area: what fits is twice the
+     * distance from that centre to the nearer edge (automatic margins:
+     * about 10 cells a side) */
+    double cw = PLOT_CHAR_W * j->font;
+    double half = j->hknown ? fmin(0.5 * (j->px0 + j->px1), j->width - 1 - 0.5 * (j->px0 + j->px1))
+                            : 0.5 * j->width - fmin(10 * cw, 0.2 * j->width);
+    size_t fit = (size_t)fmax(12, 2 * half / cw - 2);
+    char expr[1600] = "", line[600] = "", q[700], widest[128] = "";
+    size_t longest = 0;
+    const char *p = text;
+    while (*p) {
+        /* the longest head of p, cut after a ", " or " | ", that fits */
+        size_t n = strlen(p), cut = n;
+        if (n > fit) {
+            /* the last " | " (between the session and the view) when it
+             * leaves a fair line, else the last ", " */
+            size_t bar = 0;
+            cut = 0;
+            for (size_t k = 1; k < n && k <= fit; k++) {
+                if ((p[k] == ',' && p[k + 1] == ' ') || (p[k] == ' ' && p[k + 1] == '|'))
+                    cut = k + 1;
+                if (p[k] == ' ' && p[k + 1] == '|')
+                    bar = k + 1;
+            }
+            if (bar > fit / 3)
+                cut = bar;
+            /* no such break: the last space that fits, else the first */
+            for (size_t k = fit; !cut && k > 0; k--)
+                if (p[k] == ' ')
+                    cut = k;
+            if (!cut)
+                for (cut = fit; cut < n && p[cut] != ' '; cut++)
+                    ;
+        }
+        size_t keep = cut;
+        while (keep && p[keep - 1] == ' ')
+            keep--;
+        snprintf(line, sizeof line, "%.*s", (int)(keep < 590 ? keep : 590), p);
+        if (plot_quote(j, q, sizeof q, line) != GS_OK)
+            return GS_ERR;
+        size_t used = strlen(expr);
+        snprintf(expr + used, sizeof expr - used, "%s%s", used ? ".\"\\n\"." : "", q);
+        if (strlen(line) > longest) {
+            longest = strlen(line);
+            str_copy(widest, line, sizeof widest);
+        }
+        p += cut;
+        while (*p == ' ' || *p == '|')
+            p++;
+        j->title_lines++;
+    }
+    plot_label_record(j, "title", widest, 0, 0, 1, 'c', j->font, 0);
+    plot_label_record(j, "heading", text, 0, 0, 1, 'c', j->font, 0);
+    return plot_gp(j, "set title %s noenhanced\n", expr);
+}
+
+void plot_span(char *buf, size_t n, double a, double b, double fs, const char *unit)
+{
+    /* the span of samples a .. b stands for a .. b + 1/fs: an end is
+     * shown rounded only when the rounded value is within a sample of it */
+    double v[2] = {a, b};
+    char t[2][32];
+    for (int i = 0; i < 2; i++) {
+        double r = v[i];
+        char g[32];
+        for (int d = 1; d <= 12; d++) {
+            snprintf(g, sizeof g, "%.*g", d, v[i]);
+            r = atof(g);
+            if (!(fs > 0) || fabs(r - v[i]) < 0.5 / fs || (i == 1 && r > v[i] && r - v[i] < 1.0001 / fs))
+                break;
+        }
+        snprintf(t[i], sizeof t[i], "%.12g", r);  /* 10, not %.1g's 1e+01 */
+    }
+    snprintf(buf, n, "%s .. %s %s", t[0], t[1], unit);
+}
+
+/* GEARSCOPE_PLOT_LAYOUT=FILE: gnuplot itself appends to FILE its plot
+ * area, character cell and ranges (GPVAL_*), then every label as placed,
+ * for tests/layout.exp to check the layout against gnuplot's geometry. */
+static int layout_report(plot_job *j)
+{
+    const char *file = getenv("GEARSCOPE_PLOT_LAYOUT");
+    if (!file || !*file)
+        return GS_OK;
+    char q[2400];
+    if (gp_quote_path(q, sizeof q, file, &j->e) != GS_OK)
+        return GS_ERR;
+    int rc = plot_gp(j, "set print %s append\nprint 'kind %s %d %d %.3g'\n"
+                     "print sprintf('term %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g %%.6g', "
+                     "GPVAL_TERM_XSIZE*1.0/GPVAL_TERM_SCALE, GPVAL_TERM_YSIZE*1.0/GPVAL_TERM_SCALE, "
+                     "GPVAL_TERM_HCHAR*1.0/GPVAL_TERM_SCALE, GPVAL_TERM_VCHAR*1.0/GPVAL_TERM_SCALE, "
+                     "GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, GPVAL_TERM_YMIN, GPVAL_TERM_YMAX)\n"
+                     "print sprintf('range %%.12g %%.12g %%.12g %%.12g', GPVAL_X_MIN, GPVAL_X_MAX, "
+                     "GPVAL_Y_MIN, GPVAL_Y_MAX)\n", q, j->kind, j->width, j->height, j->font);
+    for (int i = 0; i < j->nlabels && rc == GS_OK; i++) {
+        const plot_label *l = &j->labels[i];
+        char t[400];
+        if (plot_quote(j, t, sizeof t, l->text) != GS_OK)
+            return GS_ERR;
+        rc = plot_gp(j, "print 'label %s %s %.12g %.12g %c %.3g %.3g %zu '.%s\n", l->role,
+                     l->screen ? "screen" : "first", l->x, l->y, l->align, l->font, l->rot, strlen(l->text), t);
+    }
+    return rc == GS_OK ? plot_gp(j, "set print\n") : rc;
 }
 
 /* Wait for gnuplot's confirmation, move the picture into place. */
 static int plot_end(plot_job *j, int rc)
 {
     gs_ctx *ctx = j->ctx;
+    if (rc == GS_OK)
+        rc = layout_report(j);
     if (rc == GS_OK)
         rc = gp_sync(j->gp, &j->e);
     gp_close(j->gp);
@@ -214,6 +421,13 @@ int plot_send_doubles(plot_job *j, const double *v, size_t n)
 }
 
 /* ---- titles -------------------------------------------------------------- */
+
+double plot_view_fs(const gs_session *s, const view_meta *m)
+{
+    if (m->per_sample)
+        return 1;
+    return m->from_run ? s->signals.fs : s->imported.fs;
+}
 
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
 {
@@ -286,6 +500,27 @@ static int set_yrange_of(plot_job *j, const double *xy, size_t k)
 }
 
 /* ---- time -------------------------------------------------------------------- */
+
+/* The display scale of an SI unit for values up to maxabs: an engineering
+ * prefix that shows them as 0.1 .. 100 ("m" at 2e-5 is "um", 20); units
+ * with no SI base in front (rpm, deg, 1) stay as they are.  Only the
+ * picture is scaled: exports keep SI. */
+static double unit_prefix(const char *unit, double maxabs, char *out, size_t n)
+{
+    static const char *const bases[] = {"m", "N", "rad", "Pa", "W", "A", "V", "J", NULL};
+    size_t blen = strcspn(unit, "/ ^*");
+    int si = 0;
+    for (int i = 0; bases[i]; i++)
+        si |= strlen(bases[i]) == blen && !strncmp(unit, bases[i], blen);
+    snprintf(out, n, "%s", unit[0] ? unit : "1");
+    if (!si || !(maxabs > 0) || !isfinite(maxabs))
+        return 1;
+    int e3 = (int)floor((log10(maxabs) + 1) / 3);
+    e3 = e3 < -3 ? -3 : e3 > 1 ? 1 : e3;
+    static const char *const prefix[] = {"n", "u", "m", "", "k"};
+    snprintf(out, n, "%s%s", prefix[e3 + 3], unit);
+    return pow(10, 3 * e3);
+}
 
 int plot_kind_time(plot_job *j)
 {
@@ -365,21 +600,29 @@ int plot_kind_time(plot_job *j)
     if (imported)
         str_copy(vm.origin, im->path, sizeof vm.origin);
     plot_title_head(s, &vm, head, sizeof head);
-    snprintf(title, sizeof title, "%s | time response, %.6g .. %.6g %s", head, t[i0], t[i1 - 1],
-             per_sample ? "samples" : "s");
+    char span[96];
+    plot_span(span, sizeof span, t[i0], t[i1 - 1], per_sample ? 1 : fs, per_sample ? "samples" : "s");
+    snprintf(title, sizeof title, "%s | time response, %s", head, span);
     int rc = plot_gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
     for (int c = 0; c < nc && rc == GS_OK; c++) {
-        char label[160];
-        snprintf(label, sizeof label, "%s [%s]", names[c], units[c][0] ? units[c] : "1");
+        char label[160], unit[64];
+        double maxabs = 0;
+        for (size_t i = i0; i < i1; i++)
+            if (isfinite(cols[c][i]))
+                maxabs = fmax(maxabs, fabs(cols[c][i]));
+        double scale = unit_prefix(units[c], maxabs, unit, sizeof unit);
+        snprintf(label, sizeof label, "%s [%s]", names[c], unit);
         rc = plot_set_text(j, "ylabel", label);
         if (rc == GS_OK && c == 0)
-            rc = plot_set_text(j, "title", title);
+            rc = plot_title(j, title);
         if (rc == GS_OK && c == nc - 1)
             rc = plot_set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
         if (rc == GS_OK)
             rc = plot_gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
                     c < nc - 1 ? "set format x ''" : "set format x '%g'", t[i0], t[i1 - 1]);
         size_t k = envelope(t, cols[c], i0, i1, cols_px, buf);
+        for (size_t i = 0; i < k; i++)
+            buf[2 * i + 1] /= scale;
         if (rc == GS_OK)
             rc = set_yrange_of(j, buf, k);
         if (rc == GS_OK)
@@ -394,120 +637,6 @@ int plot_kind_time(plot_job *j)
         rc = plot_gp(j, "unset multiplot\n");
     free(buf);
     free(t);
-    return rc;
-}
-/* ---- stiffness and campbell ----------------------------------------------------------------- */
-
-int plot_kind_stiffness(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    gs_session *s = j->ctx->session;
-    stiffness_curves c;
-    if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
-        return plot_fail(j, "%s", j->ctx->err.msg);
-    char title[512];
-    snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
-             "module %.6g mm)", s->name, params_int(&s->params, P_Z1), params_int(&s->params, P_Z2),
-             params_num(&s->params, P_MODULE) * 1e3);
-    int rc = plot_set_text(j, "title", title);
-    if (rc == GS_OK)
-        rc = plot_set_text(j, "xlabel", "pinion angle [deg]");
-    if (rc == GS_OK)
-        rc = plot_set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
-    static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
-    char cmd[3072] = "plot ";
-    for (int i = 0; i < c.n && rc == GS_OK; i++) {
-        char name[64], q[128];
-        snprintf(name, sizeof name, "ecc = %.6g um", c.ecc[i] * 1e6);
-        if (plot_quote(j, q, sizeof q, name) != GS_OK) {
-            rc = GS_ERR;
-            break;
-        }
-        size_t used = strlen(cmd);
-        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(%d) format='%%float64%%float64' "
-                 "using 1:($2/1e8) with lines lw 1.2 lc rgb '%s' title %s", i ? ", " : "", c.rows,
-                 colours[i % 6], q);
-    }
-    if (rc == GS_OK)
-        rc = plot_gp(j, "set xrange [0:360]\nset xtics 30\nset key outside bottom center horizontal\n%s", cmd);
-    double *buf = malloc(2 * (size_t)c.rows * sizeof *buf);
-    if (!buf && rc == GS_OK)
-        rc = plot_fail(j, "plot stiffness: out of memory");
-    for (int i = 0; i < c.n && rc == GS_OK; i++) {
-        for (int r = 0; r < c.rows; r++) {
-            buf[2 * r] = c.angle_deg[r];
-            buf[2 * r + 1] = c.k1[i][r];
-        }
-        rc = plot_send_doubles(j, buf, 2 * (size_t)c.rows);
-    }
-    free(buf);
-    stiffness_curves_free(&c);
-    return rc;
-}
-
-int plot_kind_campbell(plot_job *j)
-{
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    gs_session *s = j->ctx->session;
-    campbell_table c;
-    if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
-        return plot_fail(j, "%s", j->ctx->err.msg);
-    char title[512];
-    snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
-             "(drive %s)", s->name, params_int(&s->params, P_DRIVE) ? "speed" : "torque");
-    double lo = c.rpm_lo, hi = c.rpm_hi, top[CAMPBELL_LINES];
-    campbell_lines(&c, hi, top);
-    double ftop = 0;
-    for (int i = 0; i < c.modes.n_damped; i++)
-        ftop = fmax(ftop, c.modes.f_damped[i]);
-    ftop = fmax(1.3 * ftop, 1.05 * top[5]);
-    int rc = plot_set_text(j, "title", title);
-    if (rc == GS_OK)
-        rc = plot_set_text(j, "xlabel", "pinion speed [rpm]");
-    if (rc == GS_OK)
-        rc = plot_set_text(j, "ylabel", "frequency [Hz]");
-    int nl = CAMPBELL_LINES + c.modes.n_damped;
-    char cmd[3072] = "plot ";
-    for (int i = 0; i < nl && rc == GS_OK; i++) {
-        char name[64], q[128];
-        if (i < CAMPBELL_LINES)
-            snprintf(name, sizeof name, "%s", campbell_line_names[i]);
-        else
-            snprintf(name, sizeof name, "mode %.5g Hz (zeta %.3g)", c.modes.f_damped[i - CAMPBELL_LINES],
-                     c.modes.zeta[i - CAMPBELL_LINES]);
-        if (plot_quote(j, q, sizeof q, name) != GS_OK) {
-            rc = GS_ERR;
-            break;
-        }
-        size_t used = strlen(cmd);
-        static const char *const colour[CAMPBELL_LINES] = {"#999999", "#bbbbbb", "#dddddd", "#1f4e99", "#4393c3",
-                                                           "#92c5de", "#b2182b", "#d6604d", "#f4a582"};
-        char style[64];
-        if (i < CAMPBELL_LINES)
-            snprintf(style, sizeof style, "dt 1 lw 1.5 lc rgb '%s'", colour[i]);
-        else
-            snprintf(style, sizeof style, "dt 2 lw 2.5 lc rgb '#000000'");
-        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(2) format='%%float64%%float64' using 1:2 "
-                 "with lines %s title %s", i ? ", " : "", style, q);
-    }
-    if (rc == GS_OK)
-        rc = plot_gp(j, "set xrange [%.12g:%.12g]\nset yrange [0:%.12g]\nset key outside right top\n%s", lo, hi,
-                ftop, cmd);
-    for (int i = 0; i < nl && rc == GS_OK; i++) {
-        double seg[4];
-        if (i < CAMPBELL_LINES) {
-            double f0[CAMPBELL_LINES], f1[CAMPBELL_LINES];
-            campbell_lines(&c, lo, f0);
-            campbell_lines(&c, hi, f1);
-            seg[0] = lo, seg[1] = f0[i], seg[2] = hi, seg[3] = f1[i];
-        } else {
-            double f = c.modes.f_damped[i - CAMPBELL_LINES];
-            seg[0] = lo, seg[1] = f, seg[2] = hi, seg[3] = f;
-        }
-        rc = plot_send_doubles(j, seg, 4);
-    }
     return rc;
 }
 /* ---- the command ------------------------------------------------------------------------------ */

@@ -1,7 +1,8 @@
 /* cmd_plot_views.c - the pictures of the analysis views: spectra (line
  * plots of the maximum per pixel column, the labelled peaks annotated),
- * colour maps (stft, rpmmap, ordermap) and the waterfall (see cmd_plot.c
- * for the job they draw in). */
+ * colour maps (stft, rpmmap, ordermap) and the waterfall; and the
+ * computed stiffness and Campbell diagrams (see cmd_plot.c for the job
+ * they draw in, its labels and its layout report). */
 #define _POSIX_C_SOURCE 200809L
 #include "plot_job.h"
 #include "strutil.h"
@@ -54,46 +55,101 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
         if (isfinite(val) && val > top)
             top = val;
     }
-    char head[256], title[600], ylab[160], unit[96], q[400];
+    char head[256], title[600], ylab[160], unit[96], span[96];
     plot_title_head(s, m, head, sizeof head);
     value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
-    snprintf(title, sizeof title, "%s | %s of %s, %.6g .. %.6g %s, %s, bins %.4g %s%s", head, what,
-             m->signal, m->from, m->to, time_unit(m), window_name(sp->opts.window), sp->df, xunit,
-             sp->segments > 1 ? ", averaged" : "");
+    plot_span(span, sizeof span, m->from, m->to, plot_view_fs(s, m), time_unit(m));
+    snprintf(title, sizeof title, "%s | %s of %s, %s, %s, bins %.4g %s%s", head, what, m->signal, span,
+             window_name(sp->opts.window), sp->df, xunit, sp->segments > 1 ? ", averaged" : "");
     snprintf(ylab, sizeof ylab, "%s [%s]",
              sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
              : sp->opts.scale == SCALE_POWER ? "power" : "power spectral density", unit);
     char xl[64];
-    snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
-    int rc = plot_set_text(j, "title", title);
+    if (!strcmp(xunit, "order"))
+        snprintf(xl, sizeof xl, "order of the pinion shaft");
+    else
+        snprintf(xl, sizeof xl, "%s [%s]", xname, xunit);
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt = j->width >= 1000 ? 10 : 8;
+    double llh = PLOT_CHAR_H * lpt, W = j->width - 1, H = j->height - 1;
+    double fl = 9.5 * cw / W, fr = 1 - 3 * cw / W;
+    plot_hmargins(j, fl, fr);
+    int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", ylab);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xl);
+    /* a fixed plot area, so that the labels can be placed in pixels: room
+     * for the y tics and label, the x tics and label, the title's lines,
+     * and above the highest peak three rows of labels */
+    double fb = 3.6 * lh / H, ft = 1 - (j->title_lines + 1.2) * lh / H;
+    double y0 = db && isfinite(top) ? top - 100 : 0, headroom = 0.5 * llh + 3.2 * llh;
+    if (!isfinite(top) || (!db && !(top > 0)))
+        top = db ? 0 : 1;
+    double hp = (ft - fb) * H, y1 = y0 + (top - y0) * hp / fmax(hp - headroom, 0.3 * hp);
     if (rc == GS_OK)
-        rc = plot_gp(j, "set xrange [%.12g:%.12g]\n", buf[0], buf[2 * (pts - 1)]);
-    if (rc == GS_OK && db && isfinite(top))
-        rc = plot_gp(j, "set yrange [%.12g:%.12g]\n", top - 100, top + 5);
-    else if (rc == GS_OK)
-        rc = plot_gp(j, "set yrange [0:%.12g]\n", isfinite(top) && top > 0 ? 1.12 * top : 1);
-    /* the labelled peaks of this very spectrum */
-    int labels = 0;
+        rc = plot_frame(j, fl, fr, fb, ft, buf[0], buf[2 * (pts - 1)], y0, y1);
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set format y '%%.4g'\n");
+    /* the labelled peaks of this very spectrum, strongest first: each
+     * label goes above its peak, centred or to one side, raised row by row
+     * until it is clear of the frame, of every label placed before it and
+     * of the curve under it; a label that finds no place is dropped (the
+     * peaks table lists them all) */
+    /* each placed label: its box, its peak's x, whether a leader joins them */
+    double boxes[12][6];
+    int nbox = 0;
     if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
         for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
             const spectral_peak *p = &v->peaks[i];
-            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)])
+            double val = display_value(p->value, sp->opts.scale, db, m->ref);
+            if (p->freq < buf[0] || p->freq > buf[2 * (pts - 1)] || !isfinite(val) || val < y0)
                 continue;
             char text[160];
             snprintf(text, sizeof text, "%s%s%.5g %s", p->label, p->label[0] ? " " : "", p->freq, xunit);
-            if (plot_quote(j, q, sizeof q, text) != GS_OK) {
-                rc = GS_ERR;
-                break;
+            size_t len = strlen(text);
+            double px = plot_px(j, p->freq), py = plot_py(j, val), w = len * PLOT_CHAR_W * lpt;
+            rc = plot_gp(j, "set label %d '' at %.12g,%.12g front point pt 7 ps 0.6 lc rgb '#b2182b'\n",
+                         (int)i + 1, p->freq, val);
+            int placed = 0;
+            for (double ly = py + 0.4 * llh + 0.5 * llh; !placed && ly + 0.5 * llh <= j->py1; ly += 0.5 * llh) {
+                static const char aligns[3] = {'c', 'l', 'r'};
+                for (int a = 0; a < 3 && !placed; a++) {
+                    double ax = aligns[a] == 'l' ? px - 1.5 * cw : aligns[a] == 'r' ? px + 1.5 * cw : px;
+                    if (!plot_label_free(j, ax, ly, aligns[a], len, lpt, 2))
+                        continue;
+                    /* the curve under the box stays below it */
+                    double bx0 = aligns[a] == 'l' ? ax : aligns[a] == 'r' ? ax - w : ax - w / 2, under = -INFINITY;
+                    for (size_t c = 0; c < pts; c++) {
+                        double cx = plot_px(j, buf[2 * c]);
+                        if (cx >= bx0 - 2 && cx <= bx0 + w + 2 && isfinite(buf[2 * c + 1]))
+                            under = fmax(under, plot_py(j, buf[2 * c + 1]));
+                    }
+                    if (under > ly - 0.5 * llh - 2)
+                        continue;
+                    /* its leader crosses no label, no leader crosses it */
+                    int raised = ly - 0.5 * llh > py + 0.9 * llh, clash = 0;
+                    for (int b = 0; b < nbox && !clash; b++) {
+                        const double *o = boxes[b];
+                        clash = (raised && px > o[0] - 2 && px < o[1] + 2 && o[3] > py && o[2] < ly)
+                                || (o[5] && o[4] > bx0 - 2 && o[4] < bx0 + w + 2 && ly - 0.5 * llh < o[2]);
+                    }
+                    if (clash)
+                        continue;
+                    if (nbox < 12) {
+                        double *o = boxes[nbox++];
+                        o[0] = bx0, o[1] = bx0 + w, o[2] = ly - 0.5 * llh, o[3] = ly + 0.5 * llh;
+                        o[4] = px, o[5] = raised;
+                    }
+                    double lx = j->x0 + (ax - j->px0) / (j->px1 - j->px0) * (j->x1 - j->x0);
+                    rc = plot_label_add(j, "peak", text, lx, plot_ydata(j, ly), 0, aligns[a], lpt,
+                                        "tc rgb '#000000'");
+                    if (rc == GS_OK && raised)
+                        rc = plot_gp(j, "set arrow %d from %.12g,%.12g to %.12g,%.12g nohead front lw 0.6 "
+                                     "lc rgb '#b2182b'\n", (int)i + 1, p->freq, val, p->freq,
+                                     plot_ydata(j, ly - 0.5 * llh - 1));
+                    placed = 1;
+                }
             }
-            double val = display_value(p->value, sp->opts.scale, db, m->ref);
-            rc = plot_gp(j, "set label %d %s at %.12g,%.12g left offset 0.6,0.4 rotate by 35 front font ',%d' "
-                    "noenhanced point pt 7 ps 0.6 lc rgb '#b2182b'\n", (int)i + 1, q, p->freq, val,
-                    j->width >= 1000 ? 10 : 8);
-            labels++;
         }
     }
     if (rc == GS_OK)
@@ -102,7 +158,6 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
     if (rc == GS_OK)
         rc = plot_send_doubles(j, buf, 2 * pts);
     free(buf);
-    (void)labels;
     return rc;
 }
 
@@ -191,13 +246,17 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
              : map->opts.scale == SCALE_RMS ? "amplitude (rms)" : map->opts.scale == SCALE_POWER ? "power"
              : "psd", unit);
     double dx = (xhi - xlo) / (double)(nx - 1), dy = map->y[1] - map->y[0];
-    int rc = plot_set_text(j, "title", title);
+    int rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xlabel);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", ylabel);
     if (rc == GS_OK)
         rc = plot_set_text(j, "cblabel", cb);
+    /* clear of the colour bar's tic labels (a minus sign and 3 digits), in
+     * a margin made for it; a small picture keeps gnuplot's own margin */
+    if (rc == GS_OK && j->width >= 500)
+        rc = plot_gp(j, "set cblabel offset 1.5,0\nset rmargin 15\n");
     if (rc == GS_OK)
         rc = plot_gp(j, "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', "
                 "5 '#fcfdbf')\nset palette maxcolors 48\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nunset grid\n"
@@ -226,6 +285,15 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
     return rc;
 }
 
+/* A tic step of 1, 2 or 5 times a power of ten giving about n tics. */
+static double plot_nice_step(double span, int n)
+{
+    if (!(span > 0))
+        return 1;
+    double raw = span / n, p = pow(10, floor(log10(raw))), f = raw / p;
+    return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
+}
+
 /* ---- waterfall ------------------------------------------------------------------------ */
 
 int plot_kind_waterfall(plot_job *j)
@@ -244,6 +312,18 @@ int plot_kind_waterfall(plot_job *j)
      * maximum of its bins (at most 400 per slice) */
     size_t n = k1 - k0, pts = n < 400 ? n : 400;
     double top = -INFINITY;
+    for (size_t i = 0; i < w->nx; i++)
+        for (size_t k = k0; k < k1; k++) {
+            double val = display_value(w->v[i * w->ny + k], w->opts.scale, db, m->ref);
+            if (isfinite(val) && val > top)
+                top = val;
+        }
+    double zlo = db ? top - 80 : 0, ztop = isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1;
+    if (!isfinite(zlo))
+        zlo = 0;
+    /* each slice a filled fence from the floor up to its spectrum, the
+     * maximum of its bins in each of at most 400 columns; pm3d depth
+     * ordering draws the far fences first, so that nearer ones hide them */
     int rc = plot_gp(j, "$wf << EOD\n");
     for (size_t i = 0; i < w->nx && rc == GS_OK; i++) {
         for (size_t c = 0; c < pts && rc == GS_OK; c++) {
@@ -252,9 +332,8 @@ int plot_kind_waterfall(plot_job *j)
                 if (w->v[i * w->ny + k] > w->v[i * w->ny + best])
                     best = k;
             double val = display_value(w->v[i * w->ny + best], w->opts.scale, db, m->ref);
-            if (isfinite(val) && val > top)
-                top = val;
-            rc = plot_gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i], isfinite(val) ? val : -1e300);
+            rc = plot_gp(j, "%.9g %.9g %.9g\n", w->y[k0 + n * c / pts], w->x[i],
+                         isfinite(val) && val > zlo ? val : zlo);
         }
         if (rc == GS_OK)
             rc = plot_gp(j, "\n");
@@ -270,18 +349,44 @@ int plot_kind_waterfall(plot_job *j)
     char xl[64];
     snprintf(xl, sizeof xl, "frequency [%s]", freq_unit(m));
     if (rc == GS_OK)
-        rc = plot_set_text(j, "title", title);
+        rc = plot_title(j, title);
     if (rc == GS_OK)
         rc = plot_set_text(j, "xlabel", xl);
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", v->wf_rpm ? "speed [rpm]" : "time [s]");
     if (rc == GS_OK)
         rc = plot_set_text(j, "zlabel", zl);
-    double zlo = db ? top - 80 : 0;
+    /* about five tics an axis, the labels pushed off the corner where the
+     * frequency and the time axes meet */
+    double f0 = w->y[k0], f1 = w->y[k1 - 1], y0 = fmin(w->x[0], w->x[w->nx - 1]);
+    double y1 = fmax(w->x[0], w->x[w->nx - 1]);
+    {
+        /* the data went as %.9g: ranges a little wider keep every slice in */
+        double py = y1 > y0 ? 0.02 * (y1 - y0) : 1e-6 * fabs(y0) + 1e-9;
+        y0 -= py, y1 += py;
+        f0 -= 1e-7 * (f1 - f0), f1 += 1e-7 * (f1 - f0);
+    }
     if (rc == GS_OK)
-        rc = plot_gp(j, "set hidden3d\nset view 62,28\nset xyplane 0\nset zlabel rotate parallel\n"
-                "set zrange [%.12g:%.12g]\nsplot $wf using 1:2:3 with lines lc rgb '#1f4e99' notitle\n",
-                zlo, isfinite(top) ? top + (db ? 5 : 0.05 * fabs(top)) : 1);
+        rc = plot_gp(j, "set view 62,28\nset xyplane 0\nset zlabel rotate parallel\nset grid\n"
+                     "set xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nset zrange [%.12g:%.12g]\n"
+                     "set xtics %.12g offset 0,-0.6\nset ytics %.12g offset 1.5,-0.3\nset ztics %.12g\n"
+                     "set xlabel offset 0,-1.2\nset ylabel offset 3,-0.5\nset format z '%%.4g'\n"
+                     "set style fill solid 1.0 noborder\n",
+                     f0, f1, y0, y1, zlo, ztop, plot_nice_step(f1 - f0, 5), plot_nice_step(y1 - y0, 4),
+                     plot_nice_step(ztop - zlo, 5));
+    /* painter's order: from the farthest slice (the view looks from low
+     * y) to the nearest, each a white fence then its line, so that every
+     * nearer fence hides what lies behind it (hidden3d would mesh the
+     * slices into one surface, pm3d depth ordering would sort the fills
+     * but not the lines) */
+    int up = w->x[w->nx - 1] >= w->x[0];    /* slices along ascending y: the last is the farthest */
+    for (size_t k = 0; k < w->nx && rc == GS_OK; k++) {
+        size_t i = up ? w->nx - 1 - k : k;
+        rc = plot_gp(j, "%s$wf every :::%zu::%zu using 1:2:(%.12g):(%.12g):3 with zerrorfill fc rgb '#ffffff' "
+                     "lc rgb '#ffffff' notitle, $wf every :::%zu::%zu using 1:2:3 with lines lw 1.2 "
+                     "lc rgb '#1f4e99' notitle%s\n", k ? "" : "splot ", i, i, zlo, zlo, i, i,
+                     k + 1 < w->nx ? ", \\" : "");
+    }
     return rc;
 }
 
@@ -361,4 +466,241 @@ int plot_kind_ordermap(plot_job *j)
     const analysis_views *v = &j->ctx->session->views;
     return plot_map(j, j->m, &v->ordermap, "order map", "pinion speed [rpm]", "order of the pinion shaft",
                     "order", NULL, 0, NULL);
+}
+
+/* ---- stiffness and campbell ----------------------------------------------------------------- */
+
+/* The legend's font: 0.8 of the picture's, smaller when `rows` entries of
+ * `widest` characters would take more than 40 % of the width or more than
+ * the height beside the plot (small pictures). */
+static double legend_font(const plot_job *j, size_t widest, int rows)
+{
+    double pt = 0.8 * j->font, W = j->width - 1;
+    double hi = j->height - 1 - ((j->title_lines ? j->title_lines : 2) + 1.2) * PLOT_CHAR_H * j->font;
+    pt = fmin(pt, 0.4 * W / (((double)widest + 6.5) * PLOT_CHAR_W));
+    pt = fmin(pt, hi / (rows * 1.25 * PLOT_CHAR_H));
+    return fmax(pt, 3);
+}
+
+/* A legend entry in the right margin: a short line in its style, then
+ * its text (recorded, so the layout test sees it outside the data). */
+static int legend_entry(plot_job *j, int *row, const char *text, const char *style, double pt)
+{
+    double lh = 1.25 * PLOT_CHAR_H * pt / (j->height - 1), cw = PLOT_CHAR_W * pt / (j->width - 1);
+    double y = j->py1 / (j->height - 1) - 0.5 * lh - (*row)++ * lh;
+    double x = j->px1 / (j->width - 1) + 1.5 * cw;
+    int rc = GS_OK;
+    if (style)
+        rc = plot_gp(j, "set arrow %d from screen %.6g,%.6g to screen %.6g,%.6g nohead %s\n", 100 + *row, x, y,
+                     x + 3 * cw, y, style);
+    return rc == GS_OK ? plot_label_add(j, "legend", text, x + (style ? 4 : 0) * cw, y, 1, 'l', pt, NULL) : rc;
+}
+
+int plot_kind_stiffness(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    gs_session *s = j->ctx->session;
+    stiffness_curves c;
+    if (stiffness_curves_get(j->ctx, "plot stiffness", j->rq->ecc.v, &c) != GS_OK)
+        return plot_fail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: stage 1 mesh stiffness over one pinion revolution (z1 %d, z2 %d, "
+             "module %.6g mm)", s->name, params_int(&s->params, P_Z1), params_int(&s->params, P_Z2),
+             params_num(&s->params, P_MODULE) * 1e3);
+    /* the legend in the right margin, clear of the x label and the data */
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < c.n; i++)
+        for (int r = 0; r < c.rows; r++)
+            lo = fmin(lo, c.k1[i][r] / 1e8), hi = fmax(hi, c.k1[i][r] / 1e8);
+    if (!(hi > lo))
+        lo -= 1, hi += 1;
+    double pad = 0.06 * (hi - lo), W = j->width - 1, H = j->height - 1;
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font, lpt;
+    char names[MAX_ECC][64];
+    size_t widest = 0;
+    for (int i = 0; i < c.n; i++) {
+        snprintf(names[i], sizeof names[i], "ecc = %.6g um", c.ecc[i] * 1e6);
+        widest = strlen(names[i]) > widest ? strlen(names[i]) : widest;
+    }
+    lpt = legend_font(j, widest, c.n);
+    plot_hmargins(j, 9.5 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W);
+    int rc = plot_title(j, title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", "pinion angle [deg]");
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", "mesh stiffness k1 [1e8 N/m]");
+    if (rc == GS_OK)
+        rc = plot_frame(j, 9.5 * cw / W, 1 - ((double)widest + 6.5) * PLOT_CHAR_W * lpt / W, 3.6 * lh / H,
+                        1 - (j->title_lines + 1.2) * lh / H, 0, 360, lo - pad, hi + pad);
+    static const char *const colours[] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83", "#e08214", "#333333"};
+    char cmd[3072] = "plot ";
+    int row = 0;
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        char style[64];
+        snprintf(style, sizeof style, "lw 1.2 lc rgb '%s'", colours[i % 6]);
+        rc = legend_entry(j, &row, names[i], style, lpt);
+        size_t used = strlen(cmd);
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(%d) format='%%float64%%float64' "
+                 "using 1:($2/1e8) with lines %s notitle", i ? ", " : "", c.rows, style);
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "set xtics 30\nunset key\n%s\n", cmd);
+    double *buf = malloc(2 * (size_t)c.rows * sizeof *buf);
+    if (!buf && rc == GS_OK)
+        rc = plot_fail(j, "plot stiffness: out of memory");
+    for (int i = 0; i < c.n && rc == GS_OK; i++) {
+        for (int r = 0; r < c.rows; r++) {
+            buf[2 * r] = c.angle_deg[r];
+            buf[2 * r + 1] = c.k1[i][r];
+        }
+        rc = plot_send_doubles(j, buf, 2 * (size_t)c.rows);
+    }
+    free(buf);
+    stiffness_curves_free(&c);
+    return rc;
+}
+
+int plot_kind_campbell(plot_job *j)
+{
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    gs_session *s = j->ctx->session;
+    campbell_table c;
+    if (campbell_get(j->ctx, "plot campbell", j->rq->rpm.v, &c) != GS_OK)
+        return plot_fail(j, "%s", j->ctx->err.msg);
+    char title[512];
+    snprintf(title, sizeof title, "%s: Campbell diagram, damped natural frequencies and excitation lines "
+             "(drive %s)", s->name, params_int(&s->params, P_DRIVE) ? "speed" : "torque");
+    double lo = c.rpm_lo, hi = c.rpm_hi, top[CAMPBELL_LINES], f0[CAMPBELL_LINES];
+    campbell_lines(&c, hi, top);
+    campbell_lines(&c, lo, f0);
+    double ftop = 0;
+    for (int i = 0; i < c.modes.n_damped; i++)
+        ftop = fmax(ftop, c.modes.f_damped[i]);
+    ftop = fmax(1.3 * ftop, 1.05 * top[5]);
+    /* lines that coincide (fm1 = 3fm2 when z3 = 3 z2 ... ) are drawn once,
+     * under a joint name */
+    int first_of[CAMPBELL_LINES];
+    char names[CAMPBELL_LINES][64];
+    for (int i = 0; i < CAMPBELL_LINES; i++) {
+        first_of[i] = i;
+        for (int k = 0; k < i; k++)
+            if (first_of[k] == k && fabs(top[k] - top[i]) <= 1e-9 * fmax(fabs(top[k]), 1e-300)
+                && fabs(f0[k] - f0[i]) <= 1e-9 * fmax(fabs(top[k]), 1e-300)) {
+                first_of[i] = k;
+                break;
+            }
+        snprintf(names[i], sizeof names[i], "%s", campbell_line_names[i]);
+        if (first_of[i] != i) {
+            size_t used = strlen(names[first_of[i]]);
+            snprintf(names[first_of[i]] + used, sizeof names[0] - used, " = %s", campbell_line_names[i]);
+        }
+    }
+    /* the legend's width decides the right margin */
+    double W = j->width - 1, H = j->height - 1;
+    int rows = 2;
+    char mode_names[DOF][64];
+    size_t widest = 0;
+    for (int i = 0; i < CAMPBELL_LINES; i++)
+        if (first_of[i] == i)
+            widest = strlen(names[i]) > widest ? strlen(names[i]) : widest, rows++;
+    for (int i = 0; i < c.modes.n_damped; i++) {
+        rows++;
+        snprintf(mode_names[i], sizeof mode_names[i], "mode %.5g Hz, zeta %.3g", c.modes.f_damped[i],
+                 c.modes.zeta[i]);
+        widest = strlen(mode_names[i]) > widest ? strlen(mode_names[i]) : widest;
+    }
+    double cw = PLOT_CHAR_W * j->font, lh = PLOT_CHAR_H * j->font;
+    double lpt = legend_font(j, widest, rows), lcw = PLOT_CHAR_W * lpt;
+    double fr = 1 - ((double)widest + 6.5) * lcw / W;
+    plot_hmargins(j, 9.5 * cw / W, fr);
+    int rc = plot_title(j, title);
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "xlabel", "pinion speed [rpm]");
+    if (rc == GS_OK)
+        rc = plot_set_text(j, "ylabel", "frequency [Hz]");
+    if (rc == GS_OK)
+        rc = plot_frame(j, 9.5 * cw / W, fr, 3.6 * lh / H, 1 - (j->title_lines + 1.2) * lh / H, lo, hi, 0, ftop);
+    /* tics a good six cells apart, however narrow the plot */
+    if (rc == GS_OK)
+        rc = plot_gp(j, "unset key\nset xtics %.12g\n", plot_nice_step(hi - lo, (int)fmax(2, (j->px1 - j->px0) / (7 * cw))));
+    static const char *const colour[CAMPBELL_LINES] = {"#333333", "#666666", "#999999", "#1f4e99", "#4393c3",
+                                                       "#92c5de", "#b2182b", "#d6604d", "#f4a582"};
+    char style[CAMPBELL_LINES + DOF][64];
+    int row = 0;
+    for (int i = 0; i < CAMPBELL_LINES && rc == GS_OK; i++) {
+        /* the shaft lines lie low and flat: thicker and dark */
+        snprintf(style[i], sizeof style[i], "dt 1 lw %s lc rgb '%s'", i < 3 ? "2.5" : "1.8",
+                 colour[i]);
+        if (first_of[i] == i)
+            rc = legend_entry(j, &row, names[i], style[i], lpt);
+    }
+    for (int i = 0; i < c.modes.n_damped && rc == GS_OK; i++) {
+        snprintf(style[CAMPBELL_LINES + i], sizeof style[0], "dt 2 lw 2.5 lc rgb '#000000'");
+        rc = legend_entry(j, &row, mode_names[i], style[CAMPBELL_LINES + i], lpt);
+    }
+    /* the crossings of each excitation line with each mode in the range:
+     * a point, and its speed beside it, or in the legend when no room */
+    char unplaced[8][48];
+    int nun = 0, ncross = 0;
+    for (int i = 0; i < CAMPBELL_LINES && rc == GS_OK; i++) {
+        if (first_of[i] != i || !(top[i] > f0[i]))
+            continue;
+        for (int m = 0; m < c.modes.n_damped && rc == GS_OK; m++) {
+            double f = c.modes.f_damped[m], x = lo + (f - f0[i]) / (top[i] - f0[i]) * (hi - lo);
+            if (!(x >= lo && x <= hi && f <= ftop))
+                continue;
+            char text[48];
+            snprintf(text, sizeof text, "%.0f rpm", x);
+            rc = plot_gp(j, "set label %d '' at %.12g,%.12g front point pt 7 ps 1 lc rgb '#000000'\n",
+                         300 + ncross++, x, f);
+            double px = plot_px(j, x), py = plot_py(j, f), lp = 0.9 * lpt;
+            static const double dx[4] = {0.8, -0.8, 0.8, -0.8}, dy[4] = {-0.9, 0.9, 0.9, -0.9};
+            int placed = 0;
+            for (int k = 0; k < 4 && !placed && rc == GS_OK; k++) {
+                double ax = px + dx[k] * PLOT_CHAR_W * lp, ay = py + dy[k] * PLOT_CHAR_H * lp;
+                char al = dx[k] > 0 ? 'l' : 'r';
+                if (!plot_label_free(j, ax, ay, al, strlen(text), lp, 2))
+                    continue;
+                double lx = j->x0 + (ax - j->px0) / (j->px1 - j->px0) * (j->x1 - j->x0);
+                rc = plot_label_add(j, "crossing", text, lx, plot_ydata(j, ay), 0, al, lp, "tc rgb '#000000'");
+                placed = 1;
+            }
+            if (!placed && nun < 8)
+                snprintf(unplaced[nun++], sizeof unplaced[0], "%s x mode %d: %.0f rpm", campbell_line_names[i],
+                         m + 1, x);
+        }
+    }
+    if (ncross && rc == GS_OK)
+        rc = legend_entry(j, &row, "crossing (rpm)", "lw 0 lc rgb '#ffffff'", lpt);
+    if (rc == GS_OK && ncross)
+        rc = plot_gp(j, "set label 299 '' at screen %.6g,%.6g point pt 7 ps 1 lc rgb '#000000'\n",
+                     (j->px1 + 3 * lcw) / W, j->py1 / H - (row - 0.5) * 1.25 * PLOT_CHAR_H * lpt / H);
+    for (int k = 0; k < nun && rc == GS_OK; k++)
+        rc = legend_entry(j, &row, unplaced[k], NULL, lpt);
+    char cmd[3072] = "plot ";
+    int nl = CAMPBELL_LINES + c.modes.n_damped, drawn = 0;
+    for (int i = 0; i < nl; i++) {
+        if (i < CAMPBELL_LINES && first_of[i] != i)
+            continue;
+        size_t used = strlen(cmd);
+        snprintf(cmd + used, sizeof cmd - used, "%s'-' binary record=(2) format='%%float64%%float64' using 1:2 "
+                 "with lines %s notitle", drawn++ ? ", " : "", style[i]);
+    }
+    if (rc == GS_OK)
+        rc = plot_gp(j, "%s\n", cmd);
+    for (int i = 0; i < nl && rc == GS_OK; i++) {
+        if (i < CAMPBELL_LINES && first_of[i] != i)
+            continue;
+        double seg[4];
+        if (i < CAMPBELL_LINES) {
+            seg[0] = lo, seg[1] = f0[i], seg[2] = hi, seg[3] = top[i];
+        } else {
+            double f = c.modes.f_damped[i - CAMPBELL_LINES];
+            seg[0] = lo, seg[1] = f, seg[2] = hi, seg[3] = f;
+        }
+        rc = plot_send_doubles(j, seg, 4);
+    }
+    return rc;
 }
