@@ -54,6 +54,8 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
                 r.names, r.n, rq.file);
     if (r.scalars[0])
         fprintf(ctx->out, "import: scalars in the file, not used: %s\n", r.scalars);
+    if (r.empties[0])
+        fprintf(ctx->out, "import: empty variables in the file, not used: %s\n", r.empties);
     return GS_OK;
 }
 
@@ -61,9 +63,10 @@ const command_def cmd_import = {
     "import", do_import,
     "import file=PATH [fs=] [columns=LIST] [rpm=] [unit=] [prefix=]",
     "read measured signals from a CSV file or a MAT-file for analysis",
-    "Reads the columns of a CSV file (comma separated, '#' comment lines, an\n"
-    "optional header line of names, 'name [unit]' as gearscope exports\n"
-    "them) or the numeric vectors of a level 5 MAT-file (uncompressed, as\n"
+    "Reads the columns of a CSV file (comma separated, every comma between\n"
+    "two values, so an empty value is refused and a comma ending a line is\n"
+    "ignored; '#' comment lines; an optional header line of names, 'name\n"
+    "[unit]' as gearscope exports them) or the numeric vectors of a level 5 MAT-file (uncompressed, as\n"
     "MATLAB's -v6 and older write), replacing the previous import.  The\n"
     "sampling rate comes from a column t (or time), or from fs=; with\n"
     "neither there is none, and the analyses work in cycles/sample: a rate\n"

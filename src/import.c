@@ -107,17 +107,28 @@ static int read_csv(const char *path, import_buf *b, gs_err *e)
         char *l = trim(line);
         if (!*l || l[0] == '#')
             continue;
+        /* every comma separates two fields, empty ones too: "1,,2" has a
+         * missing value, not two columns (strtok would merge the commas,
+         * and a line of commas alone would have no field at all) */
         char *fields[IMPORT_COLS_MAX + 1] = {NULL};
         size_t nf = 0;
-        for (char *save, *tok = strtok_r(l, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        for (char *tok = l; tok; nf++) {
             if (nf == IMPORT_COLS_MAX) {
                 rc = gs_fail(e, "%s:%ld: more than %d columns", path, lineno, IMPORT_COLS_MAX);
                 break;
             }
-            fields[nf++] = tok;
+            fields[nf] = tok;
+            char *comma = strchr(tok, ',');
+            if (comma)
+                *comma = '\0';
+            tok = comma ? comma + 1 : NULL;
         }
         if (rc != GS_OK)
             break;
+        /* a comma that ends the line ends its last field (as some exporters
+         * write every row), it does not begin an empty one */
+        if (nf > 1 && !*trim(fields[nf - 1]))
+            nf--;
         if (!have_header) {
             have_header = 1;
             b->ncols = nf;
@@ -148,7 +159,11 @@ static int read_csv(const char *path, import_buf *b, gs_err *e)
             char *t = trim(fields[i]), *end;
             errno = 0;
             row[i] = strtod(t, &end);
-            if (!*t || *end || errno == ERANGE) {
+            if (!*t) {
+                rc = gs_fail(e, "%s:%ld: value %zu is empty", path, lineno, i + 1);
+                break;
+            }
+            if (*end || errno == ERANGE) {
                 rc = gs_fail(e, "%s:%ld: '%s' is not a number", path, lineno, t);
                 break;
             }
@@ -234,7 +249,10 @@ static size_t mat_width(uint32_t type)
     }
 }
 
-static int read_mat(const char *path, import_buf *b, char *scalars, size_t ns, gs_err *e)
+/* scalars and empties: the variables that are not signals, listed for the
+ * user (a scalar with its value). */
+static int read_mat(const char *path, import_buf *b, char *scalars, size_t ns, char *empties, size_t ne,
+                    gs_err *e)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
@@ -283,7 +301,11 @@ static int read_mat(const char *path, import_buf *b, char *scalars, size_t ns, g
                 snprintf(name, sizeof name, "%.*s", (int)(s[2] < 63 ? s[2] : 63), (const char *)d[2]);
             size_t count = rows * cols, w = ok ? mat_width(t[3]) : 0;
             if (ok && cls >= 6 && cls <= 15 && !complex && w && s[3] >= count * w && s[1] == 8) {
-                if (count == 1) {
+                if (count == 0) {
+                    /* an empty variable holds no signal: say so, take nothing */
+                    size_t used = strlen(empties);
+                    snprintf(empties + used, ne - used, "%s%s", used ? ", " : "", name);
+                } else if (count == 1) {
                     double v;
                     mat_number(t[3], d[3], 0, &v);
                     size_t used = strlen(scalars);
@@ -320,6 +342,8 @@ static int read_mat(const char *path, import_buf *b, char *scalars, size_t ns, g
     }
     if (rc == GS_OK && b->ncols == 0)
         rc = gs_fail(e, "'%s' holds no numeric vector", path);
+    if (rc == GS_OK && b->n < 2)
+        rc = gs_fail(e, "'%s' holds vectors of %zu sample; at least 2 are needed", path, b->n);
 done:
     free(buf);
     return rc;
@@ -343,7 +367,7 @@ int session_import(gs_session *s, const import_request *rq, import_result *r, gs
     memset(&b, 0, sizeof b);
     int mat = ends_with(rq->file, ".mat");
     gs_err re;
-    if ((mat ? read_mat(rq->file, &b, r->scalars, sizeof r->scalars, &re) : read_csv(rq->file, &b, &re)) != GS_OK) {
+    if ((mat ? read_mat(rq->file, &b, r->scalars, sizeof r->scalars, r->empties, sizeof r->empties, &re) : read_csv(rq->file, &b, &re)) != GS_OK) {
         buf_free(&b);
         return gs_fail(e, "import: %s", re.msg);
     }

@@ -97,6 +97,7 @@ typedef struct import_result {
     double fs;                  /* 0: no sampling rate */
     char names[512];            /* the signals' names, space separated */
     char scalars[512];          /* a MAT-file's scalars, not used */
+    char empties[256];          /* its empty variables, not used */
 } import_result;
 
 /* Read a file's signals; they replace the imported set only when all of it
