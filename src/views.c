@@ -16,6 +16,9 @@ void views_free(analysis_views *v)
     tf_map_free(&v->rpmmap);
     tf_map_free(&v->ordermap);
     spectrum_free(&v->orderspec);
+    spectrum_free(&v->env);
+    spectrum_free(&v->cep);
+    tf_map_free(&v->kurt);
     memset(v, 0, sizeof *v);
 }
 

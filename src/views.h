@@ -50,7 +50,21 @@ typedef struct analysis_views {
     tf_map ordermap;
     view_meta orderspec_m;
     spectrum orderspec;
+    /* the views of measured-record diagnosis (issue 12) */
+    view_meta env_m;
+    spectrum env;           /* envelope spectrum: freq in Hz */
+    double env_band[2];     /* the band-pass it was made in, Hz */
+    view_meta cep_m;
+    spectrum cep;           /* real cepstrum: freq holds the quefrency, s */
+    view_meta kurt_m;
+    tf_map kurt;            /* kurtogram: x the level, y the band centre (Hz), v the spectral kurtosis */
+    double kurt_best[3];    /* the band it proposes: centre, width (Hz), kurtosis */
+    int spectral_last;      /* a spectral_kind: the spectrum-like view peaks reads */
 } analysis_views;
+
+/* The spectrum-like views, which peaks reads: the one computed last. */
+typedef enum spectral_kind { SPECTRAL_NONE, SPECTRAL_SPECTRUM, SPECTRAL_ORDERSPECTRUM, SPECTRAL_ENVELOPE,
+                             SPECTRAL_CEPSTRUM } spectral_kind;
 
 void views_free(analysis_views *v);
 

@@ -8,6 +8,7 @@
 set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
+      libmatio-dev libsndfile1-dev
       gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc"
 
 missing=""

@@ -1,0 +1,26 @@
+/* labels.h - the kinematic labels of spectral peaks, from a set's machine.
+ *
+ * A peak is labelled only from the sources the machine has: a gear train
+ * gives shaft harmonics, mesh harmonics and their shaft sidebands (as
+ * peaks_label in analysis.h); a bearing gives BPFI, BPFO, BSF, FTF, their
+ * harmonics and shaft-rate sidebands ("BPFI+2fr"); a machine with neither
+ * gives no labels.  The domain says what the peaks' abscissa is: Hz (a
+ * spectrum or an envelope spectrum), orders of the reference shaft (an
+ * order spectrum), or seconds of quefrency (a cepstrum: rahmonics of the
+ * shaft periods).
+ *
+ * Never prints; fills p[i].label ("" when nothing fits within tol). */
+#ifndef LABELS_H
+#define LABELS_H
+
+#include "analysis.h"
+#include "sigset.h"
+
+typedef enum label_domain { LABEL_HZ, LABEL_ORDER, LABEL_QUEFRENCY } label_domain;
+
+/* shaft_hz: the reference (input) shaft's speed in Hz; tol in the
+ * domain's unit.  Returns the number of peaks labelled. */
+size_t peaks_label_machine(spectral_peak *p, size_t n, const machine *m, double shaft_hz, double tol,
+                           label_domain d);
+
+#endif
