@@ -16,7 +16,7 @@ int sigset_name_ok(const char *name)
     return 1;
 }
 
-static const sig_column *find(const sigset *s, const char *name)
+static const sig_column *find(const gs_sigset *s, const char *name)
 {
     for (size_t i = 0; i < s->ncols; i++)
         if (!strcmp(s->col[i].name, name))
@@ -24,12 +24,12 @@ static const sig_column *find(const sigset *s, const char *name)
     return NULL;
 }
 
-sig_column *sigset_find(sigset *s, const char *name)
+sig_column *sigset_find(gs_sigset *s, const char *name)
 {
     return (sig_column *)find(s, name);
 }
 
-const sig_column *sigset_find_const(const sigset *s, const char *name)
+const sig_column *sigset_find_const(const gs_sigset *s, const char *name)
 {
     return find(s, name);
 }
@@ -48,7 +48,7 @@ static void fill(sig_column *c, const char *name, const char *unit, double *x, s
     c->domain = dom;
 }
 
-static int check(const sigset *s, const char *name, size_t n, gs_err *e)
+static int check(const gs_sigset *s, const char *name, size_t n, gs_err *e)
 {
     if (!sigset_name_ok(name))
         return gs_fail(e, "'%s' is not a signal name: a letter, then letters, digits or _, at most %d",
@@ -58,7 +58,7 @@ static int check(const sigset *s, const char *name, size_t n, gs_err *e)
     return GS_OK;
 }
 
-int sigset_add(sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
+int sigset_add(gs_sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
                double t0, sig_domain dom, const char *source, gs_err *e)
 {
     if (check(s, name, n, e) != GS_OK)
@@ -72,7 +72,7 @@ int sigset_add(sigset *s, const char *name, const char *unit, double *x, size_t 
     return GS_OK;
 }
 
-int sigset_put(sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
+int sigset_put(gs_sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
                double t0, sig_domain dom, const char *source, gs_err *e)
 {
     sig_column *c = sigset_find(s, name);
@@ -85,7 +85,7 @@ int sigset_put(sigset *s, const char *name, const char *unit, double *x, size_t 
     return GS_OK;
 }
 
-int sigset_remove(sigset *s, const char *name, gs_err *e)
+int sigset_remove(gs_sigset *s, const char *name, gs_err *e)
 {
     sig_column *c = sigset_find(s, name);
     if (!c)
@@ -97,7 +97,7 @@ int sigset_remove(sigset *s, const char *name, gs_err *e)
     return GS_OK;
 }
 
-size_t sigset_bytes(const sigset *s)
+size_t sigset_bytes(const gs_sigset *s)
 {
     size_t b = s->run ? signal_set_bytes(s->run->n) : 0;
     for (size_t i = 0; i < s->ncols; i++)
@@ -105,7 +105,7 @@ size_t sigset_bytes(const sigset *s)
     return b;
 }
 
-void sigset_free(sigset *s)
+void sigset_free(gs_sigset *s)
 {
     for (size_t i = 0; i < s->ncols; i++)
         free(s->col[i].x);

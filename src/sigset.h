@@ -57,7 +57,7 @@ typedef enum speed_kind {
     SPEED_SIGNAL            /* the column named `speed` (rpm, as long as the signals it serves) */
 } speed_kind;
 
-typedef struct sigset {
+typedef struct gs_sigset {
     char name[SIGSET_NAME_MAX];
     int from_run;           /* made by the model (else read from a file) */
     char origin[1024];      /* the file, or "run" with its command */
@@ -71,7 +71,7 @@ typedef struct sigset {
     char speed_col[SIGSET_NAME_MAX];    /* the speed column's name when SPEED_SIGNAL */
     char speed_source[128]; /* "run's rpm1", "rpm=1797 (X105RPM)", "tacho of ch4 ppr=1" */
     machine mach;
-} sigset;
+} gs_sigset;
 
 /* A valid name for a set or a column: a letter, then letters, digits and
  * '_' (no '.', which separates SET.NAME), at most SIGSET_NAME_MAX - 1. */
@@ -80,25 +80,25 @@ int sigset_name_ok(const char *name);
 /* Add a column, taking ownership of x (malloc'd, n samples) on success;
  * on failure x is not freed and the set is unchanged.  Fails on a bad or
  * duplicate name, a full set, or n == 0. */
-int sigset_add(sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
+int sigset_add(gs_sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
                double t0, sig_domain dom, const char *source, gs_err *e);
 
 /* Replace the samples of an existing column or add it (derived signals
  * made again: `filter ... as=NAME` twice). */
-int sigset_put(sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
+int sigset_put(gs_sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
                double t0, sig_domain dom, const char *source, gs_err *e);
 
 /* The column called name among the imported and derived ones, or NULL
  * (a run's own signals are in s->run, found with signal_find). */
-sig_column *sigset_find(sigset *s, const char *name);
-const sig_column *sigset_find_const(const sigset *s, const char *name);
+sig_column *sigset_find(gs_sigset *s, const char *name);
+const sig_column *sigset_find_const(const gs_sigset *s, const char *name);
 
 /* Remove a column (its samples freed); GS_ERR when it is not there. */
-int sigset_remove(sigset *s, const char *name, gs_err *e);
+int sigset_remove(gs_sigset *s, const char *name, gs_err *e);
 
 /* Bytes the set's samples take (the run's too). */
-size_t sigset_bytes(const sigset *s);
+size_t sigset_bytes(const gs_sigset *s);
 
-void sigset_free(sigset *s);
+void sigset_free(gs_sigset *s);
 
 #endif
