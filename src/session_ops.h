@@ -81,6 +81,33 @@ typedef struct run_result {
  * stale.  On failure the session's signals are untouched. */
 int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e);
 
+/* ---- signal sets (sigset.h) ------------------------------------------------ */
+
+#define SESSION_SETS_MAX 16
+
+/* The set called name, or NULL; the current set when name is NULL or "". */
+gs_sigset *session_set_find(gs_session *s, const char *name);
+const gs_sigset *session_set_find_const(const gs_session *s, const char *name);
+
+/* Make *set the session's set of its name (replacing one of that name and
+ * the views of it), and the current set.  On success the session owns the
+ * samples and *set is zeroed; on failure (a bad name, too many sets, the
+ * sets would take more than maxmem) nothing changes and the caller still
+ * owns *set. */
+int session_set_insert(gs_session *s, gs_sigset *set, gs_err *e);
+
+/* Remove a set, or one signal of it ("SET.NAME"); the views of it become
+ * stale. */
+int session_drop(gs_session *s, const char *what, gs_err *e);
+
+/* A derived signal (filter, envelope, tsa, tacho, integrate ...) added to
+ * the set called set (NULL: the current one), or replacing the one of that
+ * name it made before; takes x (malloc'd) on success.  Refused when the
+ * sets would take more than maxmem, or the name is one of a run's own
+ * signals. */
+int session_signal_put(gs_session *s, const char *set, const char *name, const char *unit, double *x,
+                       size_t n, double fs, double t0, sig_domain dom, const char *source, gs_err *e);
+
 /* ---- measured signals -------------------------------------------------- */
 
 typedef struct import_request {

@@ -19,19 +19,23 @@
 
 /* ---- signals and spans (views.c) ----------------------------------------- */
 
-/* One signal an analysis reads: a run's or an imported one. */
+/* One signal an analysis reads: a run's or an imported or derived one. */
 typedef struct signal_view {
-    const double *x, *rpm;      /* rpm: the run's rpm1, or NULL */
+    const double *x, *rpm;      /* rpm: the set's speed signal (a run's rpm1), or NULL */
     size_t n;
     double fs;                  /* 1 when per_sample */
     int per_sample;
     double t0;
-    double rpm_const;           /* an imported signal's given speed, or 0 */
+    sig_domain domain;          /* DOM_ANGLE: fs per revolution, t0 in rev */
+    double rpm_const;           /* the set's constant speed, rpm, or 0 */
     int from_run;
+    const gs_sigset *set;       /* the set it belongs to */
     char name[32], unit[24];
+    char ref[2 * SIGSET_NAME_MAX];  /* "SET.NAME" */
 } signal_view;
 
-/* The signal called name, imported ones first. */
+/* The signal a reference names: "SET.NAME", or "NAME" in the current set
+ * (else in the only set that has it). */
 int view_find_signal(const gs_session *s, const char *cmd, const char *name, signal_view *out, gs_err *e);
 
 /* The speed signal of a map: name (NULL: the run's rpm1), as long as sv. */
