@@ -147,3 +147,88 @@ int positive_parse(const char *text, const char *what, const char *unit, double 
     *out = v;
     return GS_OK;
 }
+
+/* ---- units of measured signals (see units.h) ---------------------------- */
+
+static const struct vib_unit {
+    const char *symbol;
+    vib_dim dim;
+    double to_si;
+} vib_units[] = {
+    {"g", VD_ACCEL, 9.80665},         {"m/s^2", VD_ACCEL, 1},          {"mm/s^2", VD_ACCEL, 1e-3},
+    {"m/s2", VD_ACCEL, 1},            {"m/s", VD_VELOCITY, 1},         {"mm/s", VD_VELOCITY, 1e-3},
+    {"in/s", VD_VELOCITY, 0.0254},    {"m", VD_DISPLACEMENT, 1},       {"mm", VD_DISPLACEMENT, 1e-3},
+    {"um", VD_DISPLACEMENT, 1e-6},    {"µm", VD_DISPLACEMENT, 1e-6},   {"mil", VD_DISPLACEMENT, 25.4e-6},
+    {"V", VD_VOLTAGE, 1},             {"mV", VD_VOLTAGE, 1e-3},
+};
+
+static const char *const vib_dim_names[VD_COUNT] = {"an acceleration", "a velocity", "a displacement",
+                                                    "a voltage"};
+static const char *const vib_dim_unit_lists[VD_COUNT] = {"g, m/s^2 or mm/s^2", "m/s, mm/s or in/s",
+                                                         "m, mm, um or mil", "V or mV"};
+
+int vib_unit_find(const char *symbol, vib_dim *dim, double *to_si)
+{
+    for (size_t i = 0; i < sizeof vib_units / sizeof vib_units[0]; i++)
+        if (symbol && strcmp(symbol, vib_units[i].symbol) == 0) {
+            *dim = vib_units[i].dim;
+            *to_si = vib_units[i].to_si;
+            return GS_OK;
+        }
+    return GS_ERR;
+}
+
+const char *vib_dim_name(vib_dim d)
+{
+    return d >= 0 && d < VD_COUNT ? vib_dim_names[d] : "";
+}
+
+const char *vib_dim_units(vib_dim d)
+{
+    return d >= 0 && d < VD_COUNT ? vib_dim_unit_lists[d] : "";
+}
+
+const char *vib_units_all(void)
+{
+    return "g, m/s^2, mm/s^2, m/s, mm/s, in/s, m, mm, um, mil, V, mV";
+}
+
+int vib_convert_factor(const char *from, const char *to, double *factor, gs_err *e)
+{
+    vib_dim df, dt;
+    double ff, ft;
+    if (vib_unit_find(from, &df, &ff) != GS_OK)
+        return gs_fail(e, "unit '%s' is not one gearscope converts (it knows %s)", from, vib_units_all());
+    if (vib_unit_find(to, &dt, &ft) != GS_OK)
+        return gs_fail(e, "unit '%s' is not one gearscope converts (it knows %s)", to, vib_units_all());
+    if (df != dt)
+        return gs_fail(e, "cannot convert '%s' (%s) to '%s' (%s)", from, vib_dim_name(df), to,
+                       vib_dim_name(dt));
+    *factor = ff / ft;
+    return GS_OK;
+}
+
+int vib_sensitivity_parse(const char *text, double *volts_per_unit, char *unit, size_t unit_size,
+                          gs_err *e)
+{
+    double v;
+    const char *rest;
+    const char *slash = text ? strchr(text, '/') : NULL;
+    char volt[16] = "";
+    if (slash && number_split(text, &v, &rest) == GS_OK && rest < slash &&
+        (size_t)(slash - rest) < sizeof volt) {
+        memcpy(volt, rest, (size_t)(slash - rest));
+        volt[slash - rest] = 0;
+        vib_dim dv, ds;
+        double fv, fs;
+        if (v > 0 && vib_unit_find(volt, &dv, &fv) == GS_OK && dv == VD_VOLTAGE &&
+            vib_unit_find(slash + 1, &ds, &fs) == GS_OK && ds != VD_VOLTAGE &&
+            strlen(slash + 1) < unit_size) {
+            *volts_per_unit = v * fv;
+            strcpy(unit, slash + 1);
+            return GS_OK;
+        }
+    }
+    return gs_fail(e, "sensitivity takes a positive voltage per unit of the sensor "
+                   "(100mV/g, 10mV/mm/s), got '%s'", text ? text : "");
+}

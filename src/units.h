@@ -56,4 +56,39 @@ int positive_parse(const char *text, const char *what, const char *unit, double 
  * does not start with a number; *unit points into text (may be ""). */
 int number_split(const char *text, double *number, const char **unit);
 
+/* ---- units of measured signals (import unit=, sensitivity=) ----------------
+ * A measured record's samples are in one unit of a dimension; converting
+ * between units of one dimension is a factor to SI, and units of different
+ * dimensions are refused.  Symbols are exact (no prefixes beyond those in
+ * the table): g = 9.80665 m/s^2 (standard gravity, CGPM 1901), in = 25.4 mm,
+ * mil = 0.001 in (international inch, 1959). */
+typedef enum vib_dim {
+    VD_ACCEL,           /* m/s^2 */
+    VD_VELOCITY,        /* m/s */
+    VD_DISPLACEMENT,    /* m */
+    VD_VOLTAGE,         /* V */
+    VD_COUNT
+} vib_dim;
+
+/* The dimension and factor to SI of a unit symbol ("g", "mm/s", "um",
+ * "mV"); GS_ERR when it is not one of the table's. */
+int vib_unit_find(const char *symbol, vib_dim *dim, double *to_si);
+
+/* The dimension's name ("an acceleration") and its units ("g, m/s^2 or
+ * mm/s^2"). */
+const char *vib_dim_name(vib_dim d);
+const char *vib_dim_units(vib_dim d);
+
+/* Every unit the table knows, for messages: "g, m/s^2, mm/s^2, m/s, ...". */
+const char *vib_units_all(void);
+
+/* The factor that takes a value in `from` to `to` (same dimension), or
+ * GS_ERR with a message naming both ("cannot convert 'g' (an acceleration)
+ * to 'mm/s' (a velocity)"). */
+int vib_convert_factor(const char *from, const char *to, double *factor, gs_err *e);
+
+/* "100mV/g" -> volts per sensor unit (0.1) and the sensor's unit ("g"). */
+int vib_sensitivity_parse(const char *text, double *volts_per_unit, char *unit, size_t unit_size,
+                          gs_err *e);
+
 #endif

@@ -1,0 +1,57 @@
+/* import.h - the readers of measured records: one file into a fresh
+ * gs_sigset (sigset.h), and what the file held besides its signals.
+ *
+ * Session layer (files are read, nothing is printed).  Each reader fills
+ * the set's columns (name, unit, n, fs, t0, source), its origin (the path)
+ * and its format ("CSV", "MAT v5", "MAT v7.3", "WAV", "FLAC", "UFF 58"), or
+ * returns GS_ERR with a one-line message that names the file and leaves the
+ * set empty.  A rate is never invented: a column's fs is the file's (a
+ * header, a time column, an abscissa increment) or 0.  The formats and their
+ * rules are in docs/analysis.md, "Measured records: formats". */
+#ifndef IMPORT_H
+#define IMPORT_H
+
+#include "gs.h"
+#include "sigset.h"
+
+#define IMPORT_SCALARS_MAX 32
+
+typedef struct import_scalar {
+    char name[64];
+    double v;
+} import_scalar;
+
+typedef struct import_info {
+    size_t nscalars;            /* a MAT-file's real scalars, in file order */
+    import_scalar scalar[IMPORT_SCALARS_MAX];
+    char speed_scalar[64];      /* the first scalar that looks like a speed (name ends in rpm), or "" */
+    char unused[512];           /* what was named but not read, with why: "s (a struct), m (3 x 4 matrix)" */
+    char note[256];             /* what the reader decided that the user should know, or "" */
+} import_info;
+
+/* The file's kind from its first bytes (MAT, HDF5, RIFF, FLAC, UFF's "-1"
+ * line), else its extension, else CSV; then that reader.  Refuses what is
+ * not a regular file (a directory, a FIFO, a device) before opening it, so
+ * a FIFO never blocks. */
+int import_read(const char *path, gs_sigset *set, import_info *info, gs_err *e);
+
+int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err *e);
+int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err *e);
+int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err *e);
+int import_read_uff(const char *path, gs_sigset *set, import_info *info, gs_err *e);
+
+/* Shared by the readers. */
+
+/* Half a unit in the last digit of a number as printed ("10.0000833" ->
+ * 5e-8, "8.33333e-05" -> 5e-11, "12" -> 0.5). */
+double import_half_ulp(const char *text);
+
+/* The rate with the fewest significant digits whose period lies within
+ * [dt - u, dt + u]: the rate a grid printed with that precision was made
+ * at.  0 when dt <= u. */
+double import_grid_rate(double dt, double u);
+
+/* Append "text" to a comma separated list in buf. */
+void import_list_add(char *buf, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+#endif

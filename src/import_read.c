@@ -1,0 +1,110 @@
+/* import_read.c - which reader a file goes to, and what the readers share
+ * (import.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "import.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+double import_half_ulp(const char *s)
+{
+    /* the position of the last digit of the mantissa, against the exponent */
+    const char *p = s;
+    while (*p == ' ' || *p == '\t' || *p == '+' || *p == '-')
+        p++;
+    int before = 0, after = 0, dot = 0;
+    for (; *p; p++) {
+        if (*p >= '0' && *p <= '9')
+            dot ? after++ : before++;
+        else if (*p == '.' && !dot)
+            dot = 1;
+        else
+            break;
+    }
+    (void)before;
+    int ex = 0;
+    if (*p == 'e' || *p == 'E' || *p == 'd' || *p == 'D')
+        ex = (int)strtol(p + 1, NULL, 10);
+    return 0.5 * pow(10, ex - after);
+}
+
+double import_grid_rate(double dt, double u)
+{
+    if (!(dt > u) || !isfinite(dt))
+        return 0;
+    double lo = 1 / (dt + u), hi = u > 0 ? 1 / (dt - u) : lo;
+    for (int d = 1; d <= 17; d++) {
+        double scale = pow(10, floor(log10(hi)) - d + 1);
+        double c = ceil(lo / scale) * scale;
+        if (c <= hi * (1 + 1e-15) && c >= lo * (1 - 1e-15))
+            return c;
+    }
+    return 1 / dt;
+}
+
+void import_list_add(char *buf, size_t size, const char *fmt, ...)
+{
+    size_t used = strlen(buf);
+    if (used + 3 >= size)
+        return;
+    if (used) {
+        strcpy(buf + used, ", ");
+        used += 2;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf + used, size - used, fmt, ap);
+    va_end(ap);
+}
+
+static int ends_with(const char *s, const char *tail)
+{
+    size_t n = strlen(s), m = strlen(tail);
+    return n >= m && !strcasecmp(s + n - m, tail);
+}
+
+int import_read(const char *path, gs_sigset *set, import_info *info, gs_err *e)
+{
+    memset(set, 0, sizeof *set);
+    memset(info, 0, sizeof *info);
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return gs_fail(e, "cannot read '%s': %s", path, strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return gs_fail(e, "'%s' is a directory: give a file", path);
+    if (!S_ISREG(st.st_mode))
+        return gs_fail(e, "'%s' is not a regular file (a FIFO, a device or a socket): import reads files only",
+                       path);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return gs_fail(e, "cannot read '%s': %s", path, strerror(errno));
+    unsigned char head[528] = {0};
+    size_t got = fread(head, 1, sizeof head, f);
+    fclose(f);
+    static const unsigned char hdf5[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    int rc;
+    if ((got >= 128 && !memcmp(head, "MATLAB 5.0", 10)) || (got >= 520 && !memcmp(head + 512, hdf5, 8)) ||
+        ends_with(path, ".mat"))
+        rc = import_read_mat(path, set, info, e);
+    else if ((got >= 4 && (!memcmp(head, "RIFF", 4) || !memcmp(head, "RF64", 4) || !memcmp(head, "fLaC", 4) ||
+                           !memcmp(head, "OggS", 4) || !memcmp(head, "FORM", 4) || !memcmp(head, ".snd", 4))) ||
+             ends_with(path, ".wav") || ends_with(path, ".flac") || ends_with(path, ".aiff") ||
+             ends_with(path, ".ogg"))
+        rc = import_read_snd(path, set, info, e);
+    else if (ends_with(path, ".uff") || ends_with(path, ".unv") ||
+             (got >= 7 && !memcmp(head, "    -1", 6) && (head[6] == '\n' || head[6] == '\r')))
+        rc = import_read_uff(path, set, info, e);
+    else
+        rc = import_read_csv(path, set, info, e);
+    if (rc != GS_OK)
+        sigset_free(set);
+    else
+        snprintf(set->origin, sizeof set->origin, "%s", path);
+    return rc;
+}

@@ -1,0 +1,154 @@
+/* import_snd.c - WAV, FLAC and the other formats libsndfile reads
+ * (import.h).
+ *
+ * One column per channel (ch1, ch2, ...), fs from the file, the samples as
+ * libsndfile's normalised doubles: integer PCM divided by 2^(bits-1), so
+ * that full scale is 1; float data as stored.  The unit is "" (a sound file
+ * has none) unless the file is a gearscope export, whose comment string
+ * ("gearscope full scale = X; names = ...; units = ...") gives the factor
+ * the writer divided by and the signals' names and units back. */
+#define _POSIX_C_SOURCE 200809L
+#include "import.h"
+#include "strutil.h"
+
+#include <sndfile.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char *format_name(int format)
+{
+    switch (format & SF_FORMAT_TYPEMASK) {
+    case SF_FORMAT_WAV: case SF_FORMAT_WAVEX: return "WAV";
+    case SF_FORMAT_RF64: return "RF64";
+    case SF_FORMAT_W64: return "W64";
+    case SF_FORMAT_FLAC: return "FLAC";
+    case SF_FORMAT_AIFF: return "AIFF";
+    case SF_FORMAT_AU: return "AU";
+    case SF_FORMAT_OGG: return "Ogg";
+    case SF_FORMAT_CAF: return "CAF";
+    default: return "sound file";
+    }
+}
+
+/* A RIFF file says how long it is; libsndfile reads what is there of a
+ * shorter one, so a cut file is caught here. */
+static int riff_truncated(const char *path, long long *said, long long *is)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    unsigned char h[12];
+    int cut = 0;
+    struct stat st;
+    if (fread(h, 1, 12, f) == 12 && !memcmp(h, "RIFF", 4) && !memcmp(h + 8, "WAVE", 4) &&
+        fstat(fileno(f), &st) == 0) {
+        uint32_t size = (uint32_t)h[4] | (uint32_t)h[5] << 8 | (uint32_t)h[6] << 16 | (uint32_t)h[7] << 24;
+        *said = (long long)size + 8;
+        *is = (long long)st.st_size;
+        cut = *said > *is;
+    }
+    fclose(f);
+    return cut;
+}
+
+/* "key = value" inside a "; " separated comment; value copied up to ';' */
+static int comment_field(const char *comment, const char *key, char *out, size_t size)
+{
+    const char *p = strstr(comment, key);
+    if (!p)
+        return 0;
+    p += strlen(key);
+    while (*p == ' ' || *p == '=')
+        p++;
+    size_t n = strcspn(p, ";");
+    if (n >= size)
+        n = size - 1;
+    memcpy(out, p, n);
+    out[n] = 0;
+    return 1;
+}
+
+/* the i-th comma separated item of list, or "" */
+static void list_item(const char *list, size_t i, char *out, size_t size)
+{
+    out[0] = 0;
+    for (size_t k = 0; k < i && list; k++) {
+        list = strchr(list, ',');
+        if (list)
+            list++;
+    }
+    if (!list)
+        return;
+    size_t n = strcspn(list, ",");
+    if (n >= size)
+        n = size - 1;
+    memcpy(out, list, n);
+    out[n] = 0;
+}
+
+int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err *e)
+{
+    long long said, is;
+    if (riff_truncated(path, &said, &is))
+        return gs_fail(e, "'%s' is truncated: its RIFF header says %lld bytes, the file has %lld", path, said,
+                       is);
+    SF_INFO si;
+    memset(&si, 0, sizeof si);
+    SNDFILE *f = sf_open(path, SFM_READ, &si);
+    if (!f)
+        return gs_fail(e, "'%s' is not a sound file libsndfile reads: %s", path, sf_strerror(NULL));
+    int rc = GS_OK;
+    size_t ch = (size_t)si.channels, n = si.frames > 0 ? (size_t)si.frames : 0;
+    if (ch > SIGSET_COLS_MAX)
+        rc = gs_fail(e, "'%s' has %zu channels, more than the %d a set holds", path, ch, SIGSET_COLS_MAX);
+    else if (n < 2)
+        rc = gs_fail(e, "'%s' holds %zu frames; a signal needs at least 2 samples", path, n);
+    double *inter = rc == GS_OK ? malloc(n * ch * sizeof *inter) : NULL;
+    if (rc == GS_OK && !inter)
+        rc = gs_fail(e, "out of memory for %zu frames of %zu channels", n, ch);
+    if (rc == GS_OK) {
+        sf_command(f, SFC_SET_NORM_DOUBLE, NULL, SF_TRUE);
+        sf_count_t got = sf_readf_double(f, inter, (sf_count_t)n);
+        if (got != (sf_count_t)n)
+            rc = gs_fail(e, "'%s' is truncated or damaged: %lld of its %zu frames could be read", path,
+                         (long long)got, n);
+    }
+    const char *comment = sf_get_string(f, SF_STR_COMMENT);
+    char fullscale[64] = "", names[600] = "", units[400] = "";
+    double scale = 1;
+    if (comment && !strncmp(comment, "gearscope", 9)) {
+        if (comment_field(comment, "full scale", fullscale, sizeof fullscale))
+            scale = strtod(fullscale, NULL);
+        if (!(scale > 0))
+            scale = 1;
+        comment_field(comment, "names", names, sizeof names);
+        comment_field(comment, "units", units, sizeof units);
+        if (fullscale[0])
+            snprintf(info->note, sizeof info->note, "full scale %s from the file's comment", fullscale);
+    }
+    for (size_t c = 0; rc == GS_OK && c < ch; c++) {
+        double *x = malloc(n * sizeof *x);
+        if (!x) {
+            rc = gs_fail(e, "out of memory for %zu samples", n);
+            break;
+        }
+        for (size_t k = 0; k < n; k++)
+            x[k] = inter[k * ch + c] * scale;
+        char name[SIGSET_NAME_MAX], unit[24], src[64];
+        list_item(names, c, name, sizeof name);
+        list_item(units, c, unit, sizeof unit);
+        if (!sigset_name_ok(name))
+            snprintf(name, sizeof name, "ch%zu", c + 1);
+        snprintf(src, sizeof src, "channel %zu", c + 1);
+        if ((rc = sigset_add(set, name, unit, x, n, (double)si.samplerate, 0, DOM_TIME, src, e)) != GS_OK)
+            free(x);
+    }
+    free(inter);
+    sf_close(f);
+    if (rc == GS_OK)
+        snprintf(set->format, sizeof set->format, "%s", format_name(si.format));
+    return rc;
+}
