@@ -54,4 +54,25 @@ double import_grid_rate(double dt, double u);
 /* Append "text" to a comma separated list in buf. */
 void import_list_add(char *buf, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
+/* ---- what import's options do to a set just read ------------------------- */
+
+typedef struct import_opts {
+    double fs;                  /* Hz > 0: the rate of every column (the file's is replaced), 0: the file's */
+    const char *columns;        /* the columns kept, comma separated, in that order; NULL: all */
+    const char *unit;           /* the unit wanted: declares it where the file has none, else converts */
+    const char *sensitivity;    /* "100mV/g": a voltage record divided into the sensor's unit */
+    const char *rpm;            /* a constant speed ("1797", "30Hz") or a scalar's name ("X105RPM") */
+    const char *as;             /* the set's name; NULL: from the file's base name */
+} import_opts;
+
+/* The set's name from a path: the base name without its extension, every
+ * character that is not a letter, digit or _ made _, an 's' put before a
+ * leading digit, at most SIGSET_NAME_MAX - 1 ("IR007_0.mat" -> "IR007_0"). */
+void import_set_name(const char *path, char *name, size_t size);
+
+/* Apply the options, all or nothing: on GS_ERR the set is as it was read.
+ * Sets the set's name, the columns' fs, units and samples, and its speed
+ * (SPEED_CONST with speed_source, from rpm=). */
+int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, gs_err *e);
+
 #endif

@@ -439,6 +439,97 @@ static void mat_versions(void)
     }
 }
 
+
+/* ---- import's options: names, columns, units, calibration, speed ---------- */
+
+static int read_csv_text(const char *name, const char *text, gs_sigset *s, import_info *info)
+{
+    const char *p = tmp_path(name);
+    write_text(p, text);
+    gs_err e;
+    return import_read(p, s, info, &e);
+}
+
+static void apply_checks(void)
+{
+    char nm[SIGSET_NAME_MAX];
+    import_set_name("../shared/data/cwru/IR007_0.mat", nm, sizeof nm);
+    check_str(nm, "IR007_0", "set name from IR007_0.mat");
+    import_set_name("/x/12k-run.v2.csv", nm, sizeof nm);
+    check_str(nm, "s12k_run_v2", "set name from 12k-run.v2.csv");
+
+    const char *text = "# fs = 1000 Hz\na1 [g],v [mV],raw\n1.5,250,3\n-2,-100,4\n0.25,12.5,5\n";
+    gs_sigset s;
+    import_info info;
+    gs_err e = {""};
+    check_int(read_csv_text("units.csv", text, &s, &info), GS_OK, "units.csv read");
+    import_opts o = {.unit = "m/s^2"};
+    int rc = import_apply(&s, &info, &o, &e);
+    check_int(rc, GS_ERR, "unit=m/s^2 on a set holding volts is refused");
+    check_str(e.msg, "'v' is in 'mV': cannot convert 'mV' (a voltage) to 'm/s^2' (an acceleration)",
+              "unit: the refusal's message");
+    check_true(s.ncols == 3 && s.col[0].x[0] == 1.5 && !strcmp(s.col[0].unit, "g"),
+               "unit: a refused conversion changes nothing");
+    o = (import_opts){.columns = "a1", .unit = "m/s^2", .as = "acc"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_int(rc, GS_OK, "columns=a1 unit=m/s^2");
+    check_true(s.ncols == 1 && !strcmp(s.name, "acc") && !strcmp(s.col[0].unit, "m/s^2"), "columns=a1: one column, in m/s^2");
+    check_rel(s.col[0].x[1], -2 * 9.80665, 1e-16, "g to m/s^2 on the samples: -2 g");
+    check_rel(s.col[0].fs, 1000, 0, "the rate of the '# fs' line kept");
+    sigset_free(&s);
+
+    read_csv_text("units.csv", text, &s, &info);
+    o = (import_opts){.columns = "v", .sensitivity = "100mV/g"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_int(rc, GS_OK, "sensitivity=100mV/g on a mV column");
+    check_rel(s.col[0].x[0], 2.5, 1e-15, "250 mV at 100 mV/g is 2.5 g");
+    check_str(s.col[0].unit, "g", "sensitivity: the column is in g");
+    sigset_free(&s);
+    read_csv_text("units.csv", text, &s, &info);
+    o = (import_opts){.columns = "raw,v", .sensitivity = "100mV/g", .unit = "m/s^2", .fs = 2000};
+    rc = import_apply(&s, &info, &o, &e);
+    check_int(rc, GS_OK, "sensitivity=100mV/g unit=m/s^2 on raw (no unit: volts) and v");
+    check_true(s.ncols == 2 && !strcmp(s.col[0].name, "raw"), "columns=raw,v in that order");
+    check_rel(s.col[0].x[0], 3 / 0.1 * 9.80665, 1e-15, "3 V at 100 mV/g in m/s^2");
+    check_rel(s.col[1].x[2], 12.5e-3 / 0.1 * 9.80665, 1e-15, "12.5 mV at 100 mV/g in m/s^2");
+    check_rel(s.col[1].fs, 2000, 0, "fs= replaces the file's rate");
+    sigset_free(&s);
+    read_csv_text("units.csv", text, &s, &info);
+    o = (import_opts){.sensitivity = "100mV/g"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_str(e.msg, "sensitivity= divides a voltage, but 'a1' is in 'g'", "sensitivity on a column in g: refused");
+    o = (import_opts){.columns = "a1,nope"};
+    rc = import_apply(&s, &info, &o, &e);
+    char want[600];
+    snprintf(want, sizeof want, "'%s' has no column 'nope' (it has: a1, v, raw)", tmp_path("units.csv"));
+    check_str(e.msg, want, "columns= naming a missing column: refused");
+    o = (import_opts){.as = "1bad"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_str(e.msg, "as= takes a set name (a letter, then letters, digits or _, at most 31), got '1bad'",
+              "as= with a bad name: refused");
+    check_true(s.ncols == 3 && s.col[1].x[0] == 250, "refused options change nothing");
+    sigset_free(&s);
+
+    rc = import_read("../shared/data/cwru/IR007_0.mat", &s, &info, &e);
+    o = (import_opts){.rpm = "X105RPM", .unit = "g", .columns = "X105_DE_time"};
+    rc = rc == GS_OK ? import_apply(&s, &info, &o, &e) : rc;
+    check_int(rc, GS_OK, "IR007_0 rpm=X105RPM unit=g");
+    check_true(s.speed == SPEED_CONST, "rpm=X105RPM: a constant speed");
+    check_rel(s.rpm_const, 1797 * 2 * M_PI / 60, 1e-15, "rpm=X105RPM: 1797 rpm in rad/s");
+    check_str(s.speed_source, "rpm=1797 (X105RPM)", "rpm=X105RPM: the speed's source");
+    check_str(s.name, "IR007_0", "the set named after the file");
+    check_str(s.col[0].unit, "g", "unit=g declares the unit MAT-files do not carry");
+    check_str(s.col[0].source, "variable X105_DE_time", "a MAT column's source");
+    o = (import_opts){.rpm = "speed"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_str(e.msg, "rpm= takes a speed (1797, 30Hz) or the name of a scalar in the file (it has: X105RPM), got 'speed'",
+              "rpm= naming no scalar: refused");
+    o = (import_opts){.rpm = "30Hz"};
+    rc = import_apply(&s, &info, &o, &e);
+    check_rel(s.rpm_const, 60 * M_PI, 1e-15, "rpm=30Hz: 1800 rpm");
+    sigset_free(&s);
+}
+
 /* ---- units ------------------------------------------------------------- */
 
 static void units_checks(void)
@@ -513,6 +604,7 @@ void test_import(void)
     cwru("normal_0", nr, 2, "X097RPM");
     uff_fixtures();
     mat_versions();
+    apply_checks();
     test_import_bad();
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", import_tmp);
