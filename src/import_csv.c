@@ -65,6 +65,21 @@ static int split(char *l, char sep, char **f, size_t max, size_t *nf)
 {
     size_t k = 0;
     if (sep == ' ') {
+        /* "de [g]": a unit in brackets belongs to the name before it */
+        char *w = l;
+        for (char *r = l; *r; r++) {
+            if (*r == ' ' || *r == '\t') {
+                char *q = r;
+                while (*q == ' ' || *q == '\t')
+                    q++;
+                if (*q == '[') {
+                    r = q - 1;
+                    continue;
+                }
+            }
+            *w++ = *r;
+        }
+        *w = 0;
         for (char *save, *tok = strtok_r(l, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
             if (k == max)
                 return GS_ERR;
@@ -322,7 +337,7 @@ int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err 
     }
     if (rc == GS_OK) {
         snprintf(set->format, sizeof set->format, "CSV");
-        if (sep != ',')
+        if (sep != ',' && c->ncols > 1)
             snprintf(info->note, sizeof info->note, "separator %s", sep_name(sep));
     }
     cols_free(c);

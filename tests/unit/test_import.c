@@ -530,6 +530,46 @@ static void apply_checks(void)
     sigset_free(&s);
 }
 
+
+/* ---- separators, headers ----------------------------------------------------- */
+
+static void separators(void)
+{
+    static const struct {
+        const char *name, *text, *note;
+    } files[] = {
+        {"comma.csv", "# fs = 100 Hz\nt [s],a [g],b\n0,1.5,-2\n0.01,2.5,-3\n0.02,3.5,-4\n", ""},
+        {"semi.csv", "t [s];a [g];b\n0;1.5;-2\n0.01;2.5;-3\n0.02;3.5;-4;\n", "separator ';'"},
+        {"tab.csv", "t [s]\ta [g]\tb\n0\t1.5\t-2\n0.01\t2.5\t-3\n0.02\t3.5\t-4\n", "separator tab"},
+        {"blank.txt", "  t [s]   a [g]  b\n0   1.5 -2\n 0.01 2.5   -3\n0.02 3.5 -4\n", "separator blanks"},
+    };
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        gs_sigset s;
+        import_info info;
+        char what[160];
+        int rc = read_csv_text(files[i].name, files[i].text, &s, &info);
+        snprintf(what, sizeof what, "%s: read", files[i].name);
+        check_int(rc, GS_OK, what);
+        if (rc != GS_OK)
+            continue;
+        snprintf(what, sizeof what, "%s: columns a [g] and b, 3 samples at 100 Hz, values exact", files[i].name);
+        check_true(s.ncols == 2 && !strcmp(s.col[0].name, "a") && !strcmp(s.col[0].unit, "g") &&
+                   !strcmp(s.col[1].name, "b") && !s.col[1].unit[0] && s.col[0].n == 3 && s.col[0].fs == 100 &&
+                   s.col[0].x[2] == 3.5 && s.col[1].x[1] == -3, what);
+        snprintf(what, sizeof what, "%s: the separator reported", files[i].name);
+        check_str(info.note, files[i].note, what);
+        sigset_free(&s);
+    }
+    gs_sigset s;
+    import_info info;
+    gs_err e = {""};
+    int rc = import_read("examples/cwru-ir007-de.csv", &s, &info, &e);
+    check_true(rc == GS_OK && s.ncols == 1 && !strcmp(s.col[0].name, "de") && !strcmp(s.col[0].unit, "g") &&
+               s.col[0].n == 12000 && s.col[0].fs == 0, "the shipped example: 'de [g]', 12000 samples, no rate");
+    if (rc == GS_OK)
+        sigset_free(&s);
+}
+
 /* ---- units ------------------------------------------------------------- */
 
 static void units_checks(void)
@@ -605,6 +645,7 @@ void test_import(void)
     uff_fixtures();
     mat_versions();
     apply_checks();
+    separators();
     test_import_bad();
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", import_tmp);
