@@ -17,16 +17,16 @@ plot campbell rpm=0:3000rpm file=plots/paper-campbell.png
 # --- eccentricity 0 um ------------------------------------------------------
 set ecc 0um
 run settle=0.5s
-plot time signals=ay1,dte1 from=1s to=1.1s file=plots/paper-ecc0-time.png
+plot time signals=ay1,dte1 t0=1s t1=1.1s file=plots/paper-ecc0-time.png
 spectrum
 peaks n=12
 export peaks file=plots/paper-ecc0-peaks.csv
-plot spectrum to=6kHz file=plots/paper-ecc0-spectrum.png
-plot spectrum to=6kHz db=on file=plots/paper-ecc0-spectrum-db.png
+plot spectrum f1=6kHz file=plots/paper-ecc0-spectrum.png
+plot spectrum f1=6kHz db=on file=plots/paper-ecc0-spectrum-db.png
 stft
 plot stft file=plots/paper-ecc0-stft.png
 waterfall slices=20
-plot waterfall to=6kHz file=plots/paper-ecc0-waterfall.png
+plot waterfall f1=6kHz file=plots/paper-ecc0-waterfall.png
 run runup=300:3000rpm
 rpmmap
 plot rpmmap file=plots/paper-ecc0-rpmmap.png
@@ -36,16 +36,16 @@ plot ordermap file=plots/paper-ecc0-ordermap.png
 # --- eccentricity 50 um ------------------------------------------------------
 set ecc 50um
 run settle=0.5s
-plot time signals=ay1,dte1 from=1s to=1.1s file=plots/paper-ecc50-time.png
+plot time signals=ay1,dte1 t0=1s t1=1.1s file=plots/paper-ecc50-time.png
 spectrum
 peaks n=12
 export peaks file=plots/paper-ecc50-peaks.csv
-plot spectrum to=6kHz file=plots/paper-ecc50-spectrum.png
-plot spectrum to=6kHz db=on file=plots/paper-ecc50-spectrum-db.png
+plot spectrum f1=6kHz file=plots/paper-ecc50-spectrum.png
+plot spectrum f1=6kHz db=on file=plots/paper-ecc50-spectrum-db.png
 stft
 plot stft file=plots/paper-ecc50-stft.png
 waterfall slices=20
-plot waterfall to=6kHz file=plots/paper-ecc50-waterfall.png
+plot waterfall f1=6kHz file=plots/paper-ecc50-waterfall.png
 run runup=300:3000rpm
 rpmmap
 plot rpmmap file=plots/paper-ecc50-rpmmap.png
@@ -55,16 +55,16 @@ plot ordermap file=plots/paper-ecc50-ordermap.png
 # --- eccentricity 100 um ------------------------------------------------------
 set ecc 100um
 run settle=0.5s
-plot time signals=ay1,dte1 from=1s to=1.1s file=plots/paper-ecc100-time.png
+plot time signals=ay1,dte1 t0=1s t1=1.1s file=plots/paper-ecc100-time.png
 spectrum
 peaks n=12
 export peaks file=plots/paper-ecc100-peaks.csv
-plot spectrum to=6kHz file=plots/paper-ecc100-spectrum.png
-plot spectrum to=6kHz db=on file=plots/paper-ecc100-spectrum-db.png
+plot spectrum f1=6kHz file=plots/paper-ecc100-spectrum.png
+plot spectrum f1=6kHz db=on file=plots/paper-ecc100-spectrum-db.png
 stft
 plot stft file=plots/paper-ecc100-stft.png
 waterfall slices=20
-plot waterfall to=6kHz file=plots/paper-ecc100-waterfall.png
+plot waterfall f1=6kHz file=plots/paper-ecc100-waterfall.png
 run runup=300:3000rpm
 rpmmap
 plot rpmmap file=plots/paper-ecc100-rpmmap.png

@@ -127,10 +127,22 @@ void run_print_summary(FILE *out, const run_result *r);
 /* The full description of one parameter (show NAME, help NAME). */
 void show_param_details(gs_ctx *ctx, int id);
 
+/* The names of a range's options by the axis they cut: t0/t1 (time), f0/f1
+ * (frequency), rpm0/rpm1 (speed); every command names ranges so. */
+static inline const char *range_option(quantity_kind k, int end)
+{
+    switch (k) {
+    case Q_TIME: return end ? "t1" : "t0";
+    case Q_FREQ: return end ? "f1" : "f0";
+    case Q_SPEED: return end ? "rpm1" : "rpm0";
+    default: return end ? "to" : "from";
+    }
+}
+
 /* The family entries, defined next to their handlers. */
 extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
-    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui;
+    cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
 
 #endif

@@ -94,8 +94,8 @@ static void map_max(const tf_map *m, size_t *ix, size_t *iy)
     OPT_PARAM_(T, a.db, "db", P_DB, NULL, "the db parameter", "on: levels in dB re ref"),               \
     OPT_TEXT_(T, a.ref, "ref", NULL, "1", "the dB reference, a positive number in the signal's unit"),  \
     OPT_PARAM_(T, a.detrend, "detrend", P_DETREND, NULL, "the detrend parameter", "mean or none"),      \
-    OPT_QUANTITY_(T, a.from, "from", Q_TIME, "s", NULL, "the start", "the span's start in s"),          \
-    OPT_QUANTITY_(T, a.to, "to", Q_TIME, "s", NULL, "the end", "the span's end in s")
+    OPT_QUANTITY_(T, a.from, "t0", Q_TIME, "s", NULL, "the start", "the time window's start in s"),    \
+    OPT_QUANTITY_(T, a.to, "t1", Q_TIME, "s", NULL, "the end", "the time window's end in s")
 
 #define NFFT_PARAM_OR(N) "the nfft parameter, or " GS_STR(N) " when it is 0"
 
@@ -203,8 +203,8 @@ static int do_spectrum(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_spectrum = {
     "spectrum", do_spectrum,
-    "spectrum [signal=ay1] [window=hann|hamming|blackman|flattop|rect] [nfft=] [overlap=] [from=] "
-    "[to=] [scale=peak|rms|power|psd] [db=on|off] [ref=] [detrend=mean|none]",
+    "spectrum [signal=ay1] [window=hann|hamming|blackman|flattop|rect] [nfft=] [overlap=] [t0=] "
+    "[t1=] [scale=peak|rms|power|psd] [db=on|off] [ref=] [detrend=mean|none]",
     "calibrated single-sided amplitude spectrum of a signal",
     "The single-sided spectrum of one signal (default the signal parameter,\n"
     "ay1) over from..to (default the whole run after settle).  nfft=0, the\n"
@@ -312,7 +312,7 @@ static int do_stft(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_stft = {
     "stft", do_stft,
-    "stft [signal=] [nfft=1024] [overlap=75%] [window=] [scale=] [db=] [ref=] [detrend=] [from=] [to=]",
+    "stft [signal=] [nfft=1024] [overlap=75%] [window=] [scale=] [db=] [ref=] [detrend=] [t0=] [t1=]",
     "short-time Fourier transform (spectrogram) of a signal",
     "Frames of nfft samples (default 1024, or the nfft parameter when it is\n"
     "not 0) stepping by nfft (1 - overlap) (default overlap 75 %), each\n"
@@ -351,7 +351,7 @@ static int do_waterfall(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_waterfall = {
     "waterfall", do_waterfall,
     "waterfall [signal=] [slices=20] [axis=time|rpm] [nfft=4096] [window=] [scale=] [db=] [ref=] "
-    "[detrend=] [from=] [to=]",
+    "[detrend=] [t0=] [t1=]",
     "stacked spectra at evenly spaced times or speeds (3D waterfall data)",
     "slices spectra (default 20) of nfft samples each (default 4096, or the\n"
     "nfft parameter), centred at evenly spaced times over the span\n"
@@ -398,7 +398,7 @@ static int do_rpmmap(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_rpmmap = {
     "rpmmap", do_rpmmap,
     "rpmmap [signal=] [rpm=rpm1] [res=HZ] [mode=time|bins] [binwidth=RPM] [nfft=1024] [overlap=75%] "
-    "[window=] [scale=] [db=] [ref=] [detrend=] [from=] [to=]",
+    "[window=] [scale=] [db=] [ref=] [detrend=] [t0=] [t1=]",
     "RPM-frequency map of a run-up or coast-down",
     "Amplitude against speed and frequency.  mode=time (default) follows\n"
     "MATLAB's rpmfreqmap: STFT frames stepped in time, each placed at the\n"
@@ -440,7 +440,7 @@ static int do_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_ordermap = {
     "ordermap", do_ordermap,
     "ordermap [signal=] [rpm=rpm1] [res=0.5] [orders=] [overlap=75%] [window=] [scale=] [db=] [ref=] "
-    "[detrend=] [from=] [to=]",
+    "[detrend=] [t0=] [t1=]",
     "order map of a run-up by computed order tracking",
     "Computed order tracking: the signal is resampled at constant increments\n"
     "of the pinion angle, the integral of rpm/60 over time, at an angle rate\n"
@@ -484,7 +484,7 @@ static int do_orderspectrum(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_orderspectrum = {
     "orderspectrum", do_orderspectrum,
     "orderspectrum [signal=] [rpm=rpm1] [res=0.1] [orders=] [overlap=] [window=] [scale=] [db=] "
-    "[ref=] [detrend=] [from=] [to=]",
+    "[ref=] [detrend=] [t0=] [t1=]",
     "spectrum in orders of the pinion shaft, by computed order tracking",
     "The signal resampled at constant pinion angle increments as for\n"
     "ordermap, then its averaged spectrum (Welch, segments of 1/res\n"

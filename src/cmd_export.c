@@ -43,7 +43,7 @@ static const opt_def *export_choice_opts(const char *what)
 const command_def cmd_export = {
     "export", do_export,
     "export stiffness|signals|campbell|spectrum|peaks|stft|waterfall|rpmmap|ordermap|orderspectrum "
-    "file=PATH [ecc=LIST] [signals=LIST] [from=] [to=] [rpm=]",
+    "file=PATH [ecc=LIST] [signals=LIST] [t0=] [t1=] [rpm=]",
     "write computed data to a CSV file",
     "Writes CSV in the workbench's convention: '#' provenance lines (gearscope\n"
     "and its version, the session, the command, the parameters used), one\n"
@@ -52,7 +52,7 @@ const command_def cmd_export = {
     "revolution, then one column k1 per eccentricity (ecc=LIST as for\n"
     "stiffness, default the session's), then k2 against the same pinion\n"
     "angle: the data of the paper's Fig. 19.\n"
-    "export signals file=PATH [signals=LIST] [from=] [to=]: the last run's\n"
+    "export signals file=PATH [signals=LIST] [t0=] [t1=]: the last run's\n"
     "time and the listed signals (default all; signals lists them) over the\n"
     "span from..to.\n"
     "export campbell file=PATH [rpm=LO:HI]: the Campbell table, the damped\n"

@@ -24,8 +24,11 @@ static void print_options(gs_ctx *ctx, const opt_def *opts)
  * has an axis to zoom; an option one kind owns only to that kind. */
 static int plot_option_applies(const view_kind *k, const opt_def *o)
 {
-    if (!strcmp(o->name, "from") || !strcmp(o->name, "to"))
-        return k->plot_range != Q_NONE;
+    static const char *const range_opts[][2] = {{"t0", "t1"}, {"f0", "f1"}, {"rpm0", "rpm1"}};
+    static const quantity_kind range_kinds[] = {Q_TIME, Q_FREQ, Q_SPEED};
+    for (int i = 0; i < 3; i++)
+        if (!strcmp(o->name, range_opts[i][0]) || !strcmp(o->name, range_opts[i][1]))
+            return k->plot_range == range_kinds[i];
     for (const view_kind *other = view_kinds; other->name; other++)
         if (other->plot_option && !strcmp(other->plot_option, o->name))
             return other == k;
@@ -60,7 +63,8 @@ static int help_choice(gs_ctx *ctx, const command_def *c, const char *word)
         fprintf(ctx->out, " (%s computes it)", k->computed_by->name);
     static const char *const range_unit[Q_KIND_COUNT] = {[Q_TIME] = "s", [Q_FREQ] = "Hz", [Q_SPEED] = "rpm"};
     if (plot && k->plot_range != Q_NONE)
-        fprintf(ctx->out, "; from= and to= are in %s", range_unit[k->plot_range]);
+        fprintf(ctx->out, "; %s= and %s= are in %s", range_option(k->plot_range, 0), range_option(k->plot_range, 1),
+                range_unit[k->plot_range]);
     fprintf(ctx->out, "\n");
     if (opts && opts->name) {
         fprintf(ctx->out, "\noptions:\n");
@@ -206,16 +210,20 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
         else
             status_row(ctx, w, label, "not computed");
     }
-    const signal_set *sg = &s->signals;
-    if (sg->n == 0)
+    const signal_set *sg = session_last_run(s);
+    if (!sg)
         status_row(ctx, w, "signals", "none (run makes them)");
     else
         status_row(ctx, w, "signals", "%zu samples at %g Hz over %.6g .. %.6g s, solver %s%s%s", sg->n, sg->fs,
                    sg->v[S_T][0], sg->v[S_T][sg->n - 1], sg->solver, sg->partial ? ", partial (stopped)" : "",
                    params_equal(&s->run_base, &s->params) ? "" : "; the parameters changed since");
-    if (s->imported.ncols)
-        status_row(ctx, w, "imported", "%zu signals of %zu samples from %s", s->imported.ncols, s->imported.n,
-                   s->imported.path);
+    for (int i = 0; i < s->nsets; i++) {
+        const gs_sigset *set = s->sets[i];
+        if (set->from_run)
+            continue;
+        status_row(ctx, w, "imported", "set %s: %zu signals of %zu samples from %s", set->name, set->ncols,
+                   set->ncols ? set->col[0].n : 0, set->origin);
+    }
     for (int i = 0; view_at(i); i++) {
         const view_kind *k = view_at(i);
         const view_meta *m = k->meta(&s->views);

@@ -12,6 +12,7 @@
  * column for spectra), which keeps every peak and every extreme. */
 #define _POSIX_C_SOURCE 200809L
 #include "plot_job.h"
+#include "view_ops.h"
 #include "gnuplot.h"
 #include "strutil.h"
 
@@ -30,8 +31,12 @@
 
 static const opt_def plot_options[] = {
     OPT_TEXT_(plot_request, file, "file", NULL, "<outdir>/<session>-<kind>.png", "the PNG to write"),
-    OPT_TEXT_(plot_request, from, "from", NULL, "the whole axis", "the axis from (s, Hz or rpm by kind)"),
-    OPT_TEXT_(plot_request, to, "to", NULL, "the whole axis", "the axis to"),
+    OPT_TEXT_(plot_request, t0, "t0", NULL, "the whole axis", "a time axis from (s)"),
+    OPT_TEXT_(plot_request, t1, "t1", NULL, "the whole axis", "a time axis to (s)"),
+    OPT_TEXT_(plot_request, f0, "f0", NULL, "the whole axis", "a frequency axis from (Hz)"),
+    OPT_TEXT_(plot_request, f1, "f1", NULL, "the whole axis", "a frequency axis to (Hz)"),
+    OPT_TEXT_(plot_request, rpm0, "rpm0", NULL, "the whole axis", "a speed axis from (rpm)"),
+    OPT_TEXT_(plot_request, rpm1, "rpm1", NULL, "the whole axis", "a speed axis to (rpm)"),
     OPT_PARAM_(plot_request, db, "db", P_DB, NULL, "the view's; colour maps on", "levels in dB"),
     OPT_TEXT_(plot_request, size, "size", "1200x800", NULL, "WxH in pixels"),
     OPT_TEXT_(plot_request, signals, "signals", NULL, "the signal parameter",
@@ -90,20 +95,44 @@ int plot_open(plot_job *j)
         return GS_ERR;
     j->db = (int)rq->db.v;
     j->db_given = rq->db.given;
-    const char *from = rq->from.v, *to = rq->to.v, *file = rq->file.v;
-    if ((from || to) && range_kind == Q_NONE)
-        return cmd_fail(ctx, "plot %s: takes no from= or to=", kind);
+    /* the range options are named by what the axis is: t0/t1 for time,
+     * f0/f1 for frequency, rpm0/rpm1 for speed (the same names the
+     * analysis commands use) */
+    static const char *const range_names[Q_KIND_COUNT][2] = {
+        [Q_TIME] = {"t0", "t1"}, [Q_FREQ] = {"f0", "f1"}, [Q_SPEED] = {"rpm0", "rpm1"}};
+    const opt_text *pairs[][2] = {{&rq->t0, &rq->t1}, {&rq->f0, &rq->f1}, {&rq->rpm0, &rq->rpm1}};
+    static const quantity_kind pair_kind[] = {Q_TIME, Q_FREQ, Q_SPEED};
+    const char *from = NULL, *to = NULL, *file = rq->file.v;
+    for (int i = 0; i < 3; i++) {
+        int given = pairs[i][0]->given || pairs[i][1]->given;
+        if (given && pair_kind[i] != range_kind) {
+            const char *const *nm = range_names[pair_kind[i]];
+            if (range_kind == Q_NONE)
+                return cmd_fail(ctx, "plot %s: takes no range (%s= %s= are for a %s axis)", kind, nm[0], nm[1],
+                                pair_kind[i] == Q_TIME ? "time" : pair_kind[i] == Q_FREQ ? "frequency" : "speed");
+            return cmd_fail(ctx, "plot %s: its x axis is %s: give %s= and %s=, not %s=", kind,
+                            range_kind == Q_TIME ? "time" : range_kind == Q_FREQ ? "frequency" : "speed",
+                            range_names[range_kind][0], range_names[range_kind][1],
+                            pairs[i][0]->given ? nm[0] : nm[1]);
+        }
+        if (given) {
+            from = pairs[i][0]->v;
+            to = pairs[i][1]->v;
+        }
+    }
     static const char *const unit_of[Q_KIND_COUNT] = {[Q_TIME] = "s", [Q_FREQ] = "Hz", [Q_SPEED] = "rpm"};
-    if (from && quantity_parse(from, range_kind, unit_of[range_kind], "from", &j->from, &j->e) != GS_OK)
+    if (from && quantity_parse(from, range_kind, unit_of[range_kind], range_names[range_kind][0], &j->from,
+                               &j->e) != GS_OK)
         return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
-    if (to && quantity_parse(to, range_kind, unit_of[range_kind], "to", &j->to, &j->e) != GS_OK)
+    if (to && quantity_parse(to, range_kind, unit_of[range_kind], range_names[range_kind][1], &j->to, &j->e) != GS_OK)
         return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
     if (range_kind == Q_SPEED) {
         j->from *= 60 / (2 * PI);
         j->to *= 60 / (2 * PI);
     }
     if (!isnan(j->from) && !isnan(j->to) && !(j->from < j->to))
-        return cmd_fail(ctx, "plot %s: from= must be below to=", kind);
+        return cmd_fail(ctx, "plot %s: %s= must be below %s=", kind, range_names[range_kind][0],
+                        range_names[range_kind][1]);
     if (file) {
         if (!file[0])
             return cmd_fail(ctx, "plot %s: file= needs a path", kind);
@@ -121,7 +150,17 @@ int plot_open(plot_job *j)
             fprintf(ctx->out, "plot: made the directory '%s' for the pictures (outdir)\n", dir);
         else if (errno != EEXIST)
             return cmd_fail(ctx, "plot %s: cannot make the directory '%s': %s", kind, dir, strerror(errno));
-        snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
+        /* a picture of an imported set is named after the set; of a run set
+         * other than "run", after the session and the set */
+        const gs_sigset *set = j->set;
+        if (!set && j->m && j->m->set[0])
+            set = session_set_find_const(s, j->m->set);
+        if (set && !set->from_run)
+            snprintf(j->path, sizeof j->path, "%.800s/%.31s-%s.png", dir, set->name, kind);
+        else if (set && strcmp(set->name, "run"))
+            snprintf(j->path, sizeof j->path, "%.800s/%.127s-%.31s-%s.png", dir, s->name, set->name, kind);
+        else
+            snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
     }
     /* a quoted path, or the refusal that names what is not allowed */
     char q[2400];
@@ -424,26 +463,32 @@ int plot_send_doubles(plot_job *j, const double *v, size_t n)
 
 double plot_view_fs(const gs_session *s, const view_meta *m)
 {
-    if (m->per_sample)
-        return 1;
-    return m->from_run ? s->signals.fs : s->imported.fs;
+    (void)s;
+    return m->per_sample || !(m->fs > 0) ? 1 : m->fs;
 }
 
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n)
 {
+    const gs_sigset *set = m && m->set[0] ? session_set_find_const(s, m->set) : NULL;
     if (m && !m->from_run) {
         const char *base = strrchr(m->origin, '/');
-        snprintf(buf, n, "%.100s: imported %.120s", s->name, base ? base + 1 : m->origin);
+        snprintf(buf, n, "%.60s: imported %.120s", set ? set->name : s->name, base ? base + 1 : m->origin);
         return;
     }
-    const gs_params *p = s->signals.n ? &s->run_params : &s->params;
+    const gs_params *p = set && session_params_of_set(s, set) ? session_params_of_set(s, set)
+                         : session_last_run(s) ? &s->run_params : &s->params;
     char speed[64];
     if (!p->v[P_RUNUP].off)
         snprintf(speed, sizeof speed, "run-up %.0f-%.0f rpm", p->v[P_RUNUP].lo * 60 / (2 * PI),
                  p->v[P_RUNUP].hi * 60 / (2 * PI));
     else
         snprintf(speed, sizeof speed, "%.6g rpm", params_num(p, P_SPEED) * 60 / (2 * PI));
-    snprintf(buf, n, "%s: ecc %.6g um, %s, Tin %.6g N m", s->name, params_num(p, P_ECC) * 1e6, speed,
+    char who[160];
+    if (set && strcmp(set->name, "run"))
+        snprintf(who, sizeof who, "%.100s %.40s", s->name, set->name);
+    else
+        snprintf(who, sizeof who, "%.100s", s->name);
+    snprintf(buf, n, "%s: ecc %.6g um, %s, Tin %.6g N m", who, params_num(p, P_ECC) * 1e6, speed,
              params_num(p, P_TIN));
 }
 
@@ -526,101 +571,96 @@ int plot_kind_time(plot_job *j)
 {
     gs_session *s = j->ctx->session;
     const char *signals = j->rq->signals.v;
-    if (!s->signals.n && !s->imported.ncols)
+    if (s->nsets == 0)
         return plot_fail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const signal_set *sg = &s->signals;
-    const imported_set *im = &s->imported;
     char list[512];
     str_copy(list, signals ? signals : params_text(&s->params, P_SIGNAL), sizeof list);
-    const double *cols[8];
-    const char *names[8], *units[8];
-    int nc = 0, imported = 0;
+    signal_view sv[8];
+    int nc = 0;
     for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         if (nc == 8)
             return plot_fail(j, "plot time: at most 8 signals in one picture");
-        int id = signal_find(tok);
-        size_t k;
-        for (k = 0; k < im->ncols && strcmp(im->names[k], tok); k++)
-            ;
-        if (k < im->ncols) {
-            cols[nc] = im->col[k];
-            names[nc] = im->names[k];
-            units[nc] = im->units[k];
-            imported = 1;
-        } else if (id > 0 && sg->n) {
-            cols[nc] = sg->v[id];
-            names[nc] = signal_name(id);
-            units[nc] = signal_unit(id);
-        } else if (id > 0) {
-            return plot_fail(j, "plot time: signal '%s' comes from a run, and there is none yet (run)", tok);
-        } else {
-            return plot_fail(j, "plot time: unknown signal '%s' (signals lists them)", tok);
-        }
+        gs_err fe;
+        if (view_find_signal(s, "plot time", tok, &sv[nc], &fe) != GS_OK)
+            return plot_fail(j, "%s", fe.msg);
+        if (nc && (sv[nc].per_sample != sv[0].per_sample || sv[nc].domain != sv[0].domain))
+            return plot_fail(j, "plot time: '%s' and '%s' have different abscissas (%s and %s); plot them apart",
+                             sv[0].ref, sv[nc].ref,
+                             sv[0].per_sample ? "samples" : sv[0].domain == DOM_ANGLE ? "revolutions" : "time",
+                             sv[nc].per_sample ? "samples" : sv[nc].domain == DOM_ANGLE ? "revolutions" : "time");
         nc++;
     }
     if (nc == 0)
         return plot_fail(j, "plot time: signals= names none");
-    if (imported && nc > 1)
-        for (int i = 0; i < nc; i++)
-            if ((signal_find(names[i]) >= 0) != (signal_find(names[0]) >= 0))
-                return plot_fail(j, "plot time: a run's and imported signals have different time axes; "
-                                "plot them apart");
-    size_t n = imported ? im->n : sg->n;
-    double fs = imported ? (im->fs > 0 ? im->fs : 1) : sg->fs, t0 = imported ? 0 : sg->v[S_T][0];
-    int per_sample = imported && im->fs <= 0;
-    double *t = malloc(n * sizeof *t);
-    if (!t)
-        return plot_fail(j, "plot time: out of memory");
-    for (size_t i = 0; i < n; i++)
-        t[i] = t0 + (double)i / fs;
-    double a = isnan(j->from) ? t[0] : j->from, b = isnan(j->to) ? t[n - 1] : j->to;
-    size_t i0 = 0, i1 = n;
-    while (i0 < n && t[i0] < a - 1e-12)
-        i0++;
-    while (i1 > i0 && t[i1 - 1] > b + 1e-12)
-        i1--;
-    if (i1 < i0 + 2) {
-        double first = t[0], last = t[n - 1];
-        free(t);
-        return plot_fail(j, "plot time: from= and to= hold fewer than 2 samples of %.6g .. %.6g %s", first, last,
-                     per_sample ? "samples" : "s");
+    /* a picture of one set is named after it */
+    j->set = sv[0].set;
+    for (int c = 1; c < nc; c++)
+        if (sv[c].set != sv[0].set)
+            j->set = NULL;
+    if (plot_open(j) != GS_OK)
+        return GS_ERR;
+    int per_sample = sv[0].per_sample, angle = sv[0].domain == DOM_ANGLE;
+    const char *xunit = per_sample ? "samples" : angle ? "rev" : "s";
+    /* the x range: what was asked, else what the signals span together */
+    double lo = INFINITY, hi = -INFINITY;
+    for (int c = 0; c < nc; c++) {
+        lo = fmin(lo, sv[c].t0);
+        hi = fmax(hi, sv[c].t0 + (double)(sv[c].n - 1) / sv[c].fs);
+    }
+    double a = isnan(j->from) ? lo : j->from, b = isnan(j->to) ? hi : j->to;
+    size_t i0[8], i1[8];
+    for (int c = 0; c < nc; c++) {
+        double f0 = ceil((a - sv[c].t0) * sv[c].fs - 1e-9), f1 = floor((b - sv[c].t0) * sv[c].fs + 1e-9) + 1;
+        i0[c] = f0 < 0 ? 0 : f0 > (double)sv[c].n ? sv[c].n : (size_t)f0;
+        i1[c] = f1 > (double)sv[c].n ? sv[c].n : f1 < 0 ? 0 : (size_t)f1;
+        if (i1[c] < i0[c] + 2)
+            return plot_fail(j, "plot time: t0= and t1= hold fewer than 2 samples of '%s' (%.6g .. %.6g %s)",
+                             sv[c].ref, sv[c].t0, sv[c].t0 + (double)(sv[c].n - 1) / sv[c].fs, xunit);
     }
     size_t cols_px = (size_t)j->width;
     double *buf = malloc(4 * cols_px * sizeof *buf + 4 * sizeof *buf);
-    if (!buf) {
+    double *t = NULL;
+    size_t tn = 0;
+    for (int c = 0; c < nc; c++)
+        tn = sv[c].n > tn ? sv[c].n : tn;
+    t = malloc(tn * sizeof *t);
+    if (!buf || !t) {
+        free(buf);
         free(t);
         return plot_fail(j, "plot time: out of memory");
     }
     char head[256], title[512];
     view_meta vm;
     memset(&vm, 0, sizeof vm);
-    vm.from_run = !imported;
-    if (imported)
-        str_copy(vm.origin, im->path, sizeof vm.origin);
+    vm.from_run = sv[0].from_run;
+    str_copy(vm.set, j->set ? j->set->name : "", sizeof vm.set);
+    if (j->set && !j->set->from_run)
+        str_copy(vm.origin, j->set->origin, sizeof vm.origin);
     plot_title_head(s, &vm, head, sizeof head);
     char span[96];
-    plot_span(span, sizeof span, t[i0], t[i1 - 1], per_sample ? 1 : fs, per_sample ? "samples" : "s");
-    snprintf(title, sizeof title, "%s | time response, %s", head, span);
+    plot_span(span, sizeof span, fmax(a, lo), fmin(b, hi), per_sample ? 1 : sv[0].fs, xunit);
+    snprintf(title, sizeof title, "%s | %s, %s", head, angle ? "angle domain" : "time response", span);
     int rc = plot_gp(j, "set multiplot layout %d,1 margins 0.1,0.97,0.1,0.9 spacing 0,0.04\n", nc);
     for (int c = 0; c < nc && rc == GS_OK; c++) {
         char label[160], unit[64];
+        const double *x = sv[c].x;
+        for (size_t i = 0; i < sv[c].n; i++)
+            t[i] = sv[c].t0 + (double)i / sv[c].fs;
         double maxabs = 0;
-        for (size_t i = i0; i < i1; i++)
-            if (isfinite(cols[c][i]))
-                maxabs = fmax(maxabs, fabs(cols[c][i]));
-        double scale = unit_prefix(units[c], maxabs, unit, sizeof unit);
-        snprintf(label, sizeof label, "%s [%s]", names[c], unit);
+        for (size_t i = i0[c]; i < i1[c]; i++)
+            if (isfinite(x[i]))
+                maxabs = fmax(maxabs, fabs(x[i]));
+        double scale = unit_prefix(sv[c].unit, maxabs, unit, sizeof unit);
+        snprintf(label, sizeof label, "%s [%s]", j->set ? sv[c].name : sv[c].ref, unit);
         rc = plot_set_text(j, "ylabel", label);
         if (rc == GS_OK && c == 0)
             rc = plot_title(j, title);
         if (rc == GS_OK && c == nc - 1)
-            rc = plot_set_text(j, "xlabel", per_sample ? "sample" : "time [s]");
+            rc = plot_set_text(j, "xlabel", per_sample ? "sample" : angle ? "shaft angle [rev]" : "time [s]");
         if (rc == GS_OK)
             rc = plot_gp(j, "%s\nset format y '%%.4g'\nset xrange [%.12g:%.12g]\n",
-                    c < nc - 1 ? "set format x ''" : "set format x '%g'", t[i0], t[i1 - 1]);
-        size_t k = envelope(t, cols[c], i0, i1, cols_px, buf);
+                    c < nc - 1 ? "set format x ''" : "set format x '%g'", fmax(a, lo), fmin(b, hi));
+        size_t k = envelope(t, x, i0[c], i1[c], cols_px, buf);
         for (size_t i = 0; i < k; i++)
             buf[2 * i + 1] /= scale;
         if (rc == GS_OK)
@@ -695,7 +735,7 @@ static const char *plot_choice(int i)
 
 const command_def cmd_plot = {
     "plot", do_plot,
-    "plot KIND [file=PATH] [from=] [to=] [db=on|off] [size=WxH] [signals=LIST] [orders=LIST|none] "
+    "plot KIND [file=PATH] [t0= t1= | f0= f1= | rpm0= rpm1=] [db=on|off] [size=WxH] [signals=LIST] [orders=LIST|none] "
     "[ecc=LIST] [rpm=LO:HI]",
     "render a result to PNG through gnuplot",
     "KIND is time (signals=LIST, default the signal parameter, stacked, from..to\n"

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The bins [*k0, *k1) of an ascending axis inside from= .. to=. */
+/* The bins [*k0, *k1) of an ascending axis inside the range asked for. */
 static int axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1)
 {
     double a = isnan(j->from) ? axis[0] : j->from, b = isnan(j->to) ? axis[n - 1] : j->to;
@@ -22,8 +22,8 @@ static int axis_range(plot_job *j, const double *axis, size_t n, const char *uni
     while (*k1 > *k0 && axis[*k1 - 1] > b)
         (*k1)--;
     if (*k1 < *k0 + 2)
-        return plot_fail(j, "plot %s: from= and to= hold fewer than 2 bins of %.6g .. %.6g %s", j->kind, axis[0],
-                     axis[n - 1], unit);
+        return plot_fail(j, "plot %s: %s= and %s= hold fewer than 2 bins of %.6g .. %.6g %s", j->kind,
+                         range_option(j->range, 0), range_option(j->range, 1), axis[0], axis[n - 1], unit);
     return GS_OK;
 }
 
@@ -231,7 +231,8 @@ static int plot_map(plot_job *j, const view_meta *m, const tf_map *map, const ch
     if (!isnan(j->to))
         xhi = fmin(xhi, j->to);
     if (!(xhi > xlo))
-        return plot_fail(j, "plot %s: from= and to= leave nothing of the map", j->kind);
+        return plot_fail(j, "plot %s: %s= and %s= leave nothing of the map", j->kind, range_option(j->range, 0),
+                         range_option(j->range, 1));
     size_t nx, ny = map->ny;
     double vmax;
     double *g = regrid(map, (size_t)j->width, 0, ny, xlo, xhi, db, m->ref, map->opts.scale, &nx, &vmax);

@@ -90,7 +90,7 @@ void run_print_summary(FILE *out, const run_result *res)
 /* run's options, as typed: session_run_params reads each as the parameter
  * of its name (with what a run-up implies). */
 typedef struct run_options {
-    opt_text duration, fs, speed, runup, settle, solver;
+    opt_text duration, fs, speed, runup, settle, solver, as;
 } run_options;
 
 static const opt_def run_option_table[] = {
@@ -101,6 +101,7 @@ static const opt_def run_option_table[] = {
               "RPM0:RPM1: a speed profile (drive speed)"),
     OPT_TEXT_(run_options, settle, "settle", NULL, "the settle parameter", "the span left out at the start"),
     OPT_TEXT_(run_options, solver, "solver", NULL, "the solver parameter", "the stepper, or auto"),
+    OPT_TEXT_(run_options, as, "as", NULL, "run", "the signal set it makes (replacing one of that name)"),
     OPT_END,
 };
 
@@ -109,7 +110,7 @@ int run_options_parse(gs_ctx *ctx, int argc, lex_word *argv, run_request *rq)
     run_options o;
     if (opts_parse("run", run_option_table, argc, argv, &o, &ctx->err) != GS_OK)
         return GS_ERR;
-    *rq = (run_request){o.duration.v, o.fs.v, o.speed.v, o.runup.v, o.settle.v, o.solver.v};
+    *rq = (run_request){o.duration.v, o.fs.v, o.speed.v, o.runup.v, o.settle.v, o.solver.v, o.as.v, NULL};
     return GS_OK;
 }
 
@@ -129,7 +130,7 @@ static int do_run(gs_ctx *ctx, int argc, lex_word *argv)
     };
     run_result r;
     gs_interrupted = 0;
-    int rc = session_run(ctx->session, &p, &h, &r, &ctx->err);
+    int rc = session_run(ctx->session, &p, rq.as, &h, &r, &ctx->err);
     if (ps.shown)
         fprintf(ctx->err_out, "\r%*s\r", ps.shown, "");
     if (rc != GS_OK)
@@ -161,57 +162,6 @@ const command_def cmd_run = {
     NULL, run_option_table, NULL,
 };
 
-static void signal_stats_line(gs_ctx *ctx, const char *name, const char *unit, const double *x, size_t n,
-                              const char *meaning)
-{
-    signal_stats st;
-    signal_stats_of(x, n, &st);
-    fprintf(ctx->out, "%-8s %-6s %14.6g %14.6g %14.6g %14.6g  %s\n", name, unit[0] ? unit : "-",
-            st.mean, st.rms, st.min, st.max, meaning);
-}
-
-static int do_signals(gs_ctx *ctx, int argc, lex_word *argv)
-{
-    (void)argc;
-    (void)argv;
-    const signal_set *sg = &ctx->session->signals;
-    const imported_set *im = &ctx->session->imported;
-    if (sg->n == 0 && im->ncols == 0)
-        return cmd_fail(ctx, "no signals yet: run the model (run) or import a file (import)");
-    if (sg->n) {
-        fprintf(ctx->out, "%zu samples at %g Hz from t = %.6g s%s; solver %s\n", sg->n, sg->fs,
-                sg->v[S_T][0], sg->partial ? " (partial: the run was stopped)" : "", sg->solver);
-        fprintf(ctx->out, "%-8s %-6s %14s %14s %14s %14s  %s\n", "signal", "unit", "mean", "rms", "min",
-                "max", "meaning");
-        for (int i = 0; i < S_COUNT; i++)
-            signal_stats_line(ctx, signal_name(i), signal_unit(i), sg->v[i], sg->n, signal_help(i));
-    }
-    if (im->ncols) {
-        if (im->fs > 0)
-            fprintf(ctx->out, "imported: %zu samples at %.9g Hz from %s\n", im->n, im->fs, im->path);
-        else
-            fprintf(ctx->out, "imported: %zu samples, no sampling rate (cycles/sample), from %s\n", im->n,
-                    im->path);
-        fprintf(ctx->out, "%-8s %-6s %14s %14s %14s %14s  %s\n", "signal", "unit", "mean", "rms", "min",
-                "max", "meaning");
-        for (size_t i = 0; i < im->ncols; i++)
-            signal_stats_line(ctx, im->names[i], im->units[i], im->col[i], im->n, "imported");
-    }
-    return GS_OK;
-}
-
-const command_def cmd_signals = {
-    "signals", do_signals, "signals",
-    "list the last run's and the imported signals with units, length and statistics",
-    "Lists every signal of the last run with its unit, mean, rms, minimum,\n"
-    "maximum and meaning.  ay1 ay2 ay3 are the lateral accelerations through\n"
-    "the anti-aliasing filter (aa_order, aa_cutoff); ay1_raw etc. are the\n"
-    "model's values at the sample instants, aliased.  Imported signals\n"
-    "(import) follow, with their own rate or none.",
-    COMPLETE_NONE,
-    1,
-    NULL, NULL, NULL,
-};
 
 static int do_modes(gs_ctx *ctx, int argc, lex_word *argv)
 {
@@ -267,9 +217,9 @@ typedef struct export_signals_request {
 const opt_def export_signals_options[] = {
     OPT_TEXT_(export_signals_request, file, "file", NULL, NULL, "the CSV file to write (required)"),
     OPT_TEXT_(export_signals_request, signals, "signals", NULL, "all", "the signals, as a list"),
-    OPT_QUANTITY_(export_signals_request, from, "from", Q_TIME, "s", NULL, "the run's start",
+    OPT_QUANTITY_(export_signals_request, from, "t0", Q_TIME, "s", NULL, "the run's start",
                   "the span's start in s"),
-    OPT_QUANTITY_(export_signals_request, to, "to", Q_TIME, "s", NULL, "the run's end", "the span's end in s"),
+    OPT_QUANTITY_(export_signals_request, to, "t1", Q_TIME, "s", NULL, "the run's end", "the span's end in s"),
     OPT_END,
 };
 
@@ -279,8 +229,8 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     if (export_parse(ctx, "signals", export_signals_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
     gs_session *s = ctx->session;
-    const signal_set *sg = &s->signals;
-    if (sg->n == 0)
+    const signal_set *sg = session_last_run(s);
+    if (!sg)
         return cmd_fail(ctx, "export signals: no signals yet: run the model first (run)");
     int cols[S_COUNT], nc = 0;
     if (rq.signals.given) {
@@ -303,8 +253,8 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     double from = rq.from.given ? rq.from.v : t0, to = rq.to.given ? rq.to.v : t1;
     gs_err e;
     if (from < t0 || to > t1 + 0.5 / sg->fs || from >= to)
-        return cmd_fail(ctx, "export signals: from= and to= must lie in the run, %g .. %g s, with "
-                        "from before to", t0, t1);
+        return cmd_fail(ctx, "export signals: t0= and t1= must lie in the run, %g .. %g s, with "
+                        "t0 before t1", t0, t1);
     char command[1024];
     csv_command_line(command, sizeof command, "export signals", argc, argv);
     csv_doc d;

@@ -20,9 +20,9 @@
 
 typedef struct import_buf {
     size_t ncols, n, cap;
-    char names[IMPORT_COLS_MAX][32];
-    char units[IMPORT_COLS_MAX][24];
-    double *col[IMPORT_COLS_MAX];
+    char names[SIGSET_COLS_MAX][32];
+    char units[SIGSET_COLS_MAX][24];
+    double *col[SIGSET_COLS_MAX];
 } import_buf;
 
 static void buf_free(import_buf *b)
@@ -101,7 +101,7 @@ static int read_csv(const char *path, import_buf *b, gs_err *e)
     size_t cap = 0;
     long lineno = 0;
     int have_header = 0, rc = GS_OK;
-    double row[IMPORT_COLS_MAX];
+    double row[SIGSET_COLS_MAX];
     while (getline(&line, &cap, f) >= 0) {
         lineno++;
         char *l = trim(line);
@@ -110,11 +110,11 @@ static int read_csv(const char *path, import_buf *b, gs_err *e)
         /* every comma separates two fields, empty ones too: "1,,2" has a
          * missing value, not two columns (strtok would merge the commas,
          * and a line of commas alone would have no field at all) */
-        char *fields[IMPORT_COLS_MAX + 1] = {NULL};
+        char *fields[SIGSET_COLS_MAX + 1] = {NULL};
         size_t nf = 0;
         for (char *tok = l; tok; nf++) {
-            if (nf == IMPORT_COLS_MAX) {
-                rc = gs_fail(e, "%s:%ld: more than %d columns", path, lineno, IMPORT_COLS_MAX);
+            if (nf == SIGSET_COLS_MAX) {
+                rc = gs_fail(e, "%s:%ld: more than %d columns", path, lineno, SIGSET_COLS_MAX);
                 break;
             }
             fields[nf] = tok;
@@ -311,8 +311,8 @@ static int read_mat(const char *path, import_buf *b, char *scalars, size_t ns, c
                     size_t used = strlen(scalars);
                     snprintf(scalars + used, ns - used, "%s%s = %.9g", used ? ", " : "", name, v);
                 } else if (rows == 1 || cols == 1) {
-                    if (b->ncols == IMPORT_COLS_MAX) {
-                        rc = gs_fail(e, "'%s' holds more than %d vectors", path, IMPORT_COLS_MAX);
+                    if (b->ncols == SIGSET_COLS_MAX) {
+                        rc = gs_fail(e, "'%s' holds more than %d vectors", path, SIGSET_COLS_MAX);
                         break;
                     }
                     if (b->ncols && count != b->n) {
@@ -353,6 +353,23 @@ static int ends_with(const char *s, const char *tail)
 {
     size_t n = strlen(s), m = strlen(tail);
     return n >= m && !strcasecmp(s + n - m, tail);
+}
+
+/* as=, or the file's base name without its extension, made a set name. */
+static void import_set_name(const import_request *rq, char *out, size_t n)
+{
+    if (rq->as && rq->as[0]) {
+        str_copy(out, rq->as, n);
+        return;
+    }
+    const char *base = strrchr(rq->file, '/');
+    base = base ? base + 1 : rq->file;
+    size_t k = 0;
+    if (!isalpha((unsigned char)base[0]) && k + 1 < n)
+        out[k++] = 's';
+    for (const char *c = base; *c && *c != '.' && k + 1 < n; c++)
+        out[k++] = isalnum((unsigned char)*c) ? *c : '_';
+    out[k] = 0;
 }
 
 int session_import(gs_session *s, const import_request *rq, import_result *r, gs_err *e)
@@ -451,19 +468,35 @@ int session_import(gs_session *s, const import_request *rq, import_result *r, gs
         if (rq->unit)
             str_copy(b.units[i], rq->unit, sizeof b.units[i]);
     }
-    imported_free(&s->imported);
-    imported_set *im = &s->imported;
-    im->n = b.n;
-    im->ncols = b.ncols;
-    im->fs = fs;
-    im->rpm = rq->rpm;
-    str_copy(im->path, rq->file, sizeof im->path);
-    for (size_t i = 0; i < b.ncols; i++) {
-        memcpy(im->names[i], b.names[i], sizeof im->names[i]);
-        memcpy(im->units[i], b.units[i], sizeof im->units[i]);
-        im->col[i] = b.col[i];
+    gs_sigset set;
+    memset(&set, 0, sizeof set);
+    import_set_name(rq, set.name, sizeof set.name);
+    str_copy(set.origin, rq->file, sizeof set.origin);
+    str_copy(set.format, mat ? "MAT v5" : "CSV", sizeof set.format);
+    if (rq->rpm > 0) {
+        set.speed = SPEED_CONST;
+        set.rpm_const = rq->rpm;
+        snprintf(set.speed_source, sizeof set.speed_source, "rpm=%.6g given at import", rq->rpm);
     }
-    s->import_serial++;
+    int rc = GS_OK;
+    for (size_t i = 0; i < b.ncols && rc == GS_OK; i++) {
+        char src[64];
+        snprintf(src, sizeof src, "%s %.40s", mat ? "variable" : "column", b.names[i]);
+        for (char *c = b.names[i]; *c; c++)
+            if (!isalnum((unsigned char)*c) && *c != '_')
+                *c = '_';
+        rc = sigset_add(&set, b.names[i], b.units[i], b.col[i], b.n, fs, 0, DOM_TIME, src, e);
+        if (rc == GS_OK)
+            b.col[i] = NULL;
+    }
+    if (rc != GS_OK || session_set_insert(s, &set, e) != GS_OK) {
+        char m[sizeof e->msg];
+        str_copy(m, e->msg, sizeof m);
+        sigset_free(&set);
+        buf_free(&b);
+        return gs_fail(e, "import: %s", m);
+    }
+    str_copy(r->set, s->sets[s->current]->name, sizeof r->set);
     r->ncols = b.ncols;
     r->n = b.n;
     r->fs = fs;

@@ -136,6 +136,10 @@ int opts_parse(const char *cmd, const opt_def *opts, int argc, lex_word *argv, v
         for (k = 0; k < nopts; k++)
             if (strlen(opts[k].name) == (size_t)argv[i].eq && !strncmp(w, opts[k].name, (size_t)argv[i].eq))
                 break;
+        if (k == nopts && ((argv[i].eq == 4 && !strncmp(w, "from", 4)) || (argv[i].eq == 2 && !strncmp(w, "to", 2))))
+            /* the names every range had before issue 12 */
+            return gs_fail(e, "%s: unknown option '%.*s' (ranges are named by their axis: t0= t1= for time, "
+                           "f0= f1= for frequency, rpm0= rpm1= for speed; takes %s)", cmd, argv[i].eq, w, allowed);
         if (k == nopts)
             return gs_fail(e, "%s: unknown option '%.*s' (takes %s)", cmd, argv[i].eq, w, allowed);
         if (text[k])

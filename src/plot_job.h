@@ -12,7 +12,7 @@
 /* plot's options: the same for every kind; signals= orders= ecc= rpm=
  * each belong to one (view_kind.plot_option). */
 typedef struct plot_request {
-    opt_text file, from, to;
+    opt_text file, t0, t1, f0, f1, rpm0, rpm1;
     opt_num db;
     opt_text size, signals, orders, ecc, rpm;
 } plot_request;
@@ -36,6 +36,7 @@ typedef struct plot_job {
     const char *kind;
     const plot_request *rq;
     const view_meta *m;         /* the view plotted, or NULL */
+    const gs_sigset *set;       /* the one set the picture shows (names the file), or NULL */
     quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
     int opened;                 /* plot_open started gnuplot: plot_end finishes */
     char path[1024];            /* the target */

@@ -1,6 +1,7 @@
 /* session.c - sessions and session files (see session.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "session.h"
+#include "session_ops.h"
 #include "gearbox.h"
 #include "lexer.h"
 #include "strutil.h"
@@ -19,13 +20,13 @@ void session_init(gs_session *s)
     params_defaults(&s->params);
     str_copy(s->name, "paper", sizeof s->name);
     stiffness_cache_init(&s->stiffness);
+    s->current = -1;
 }
 
 void session_free(gs_session *s)
 {
     stiffness_cache_free(&s->stiffness);
-    signal_set_free(&s->signals);
-    imported_free(&s->imported);
+    session_sets_free(s);
     views_free(&s->views);
 }
 

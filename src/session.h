@@ -16,9 +16,11 @@
 #include "gearbox.h"
 #include "params.h"
 #include "signals.h"
+#include "sigset.h"
 #include "views.h"
 
 #define SESSION_MAGIC "# gearscope session"
+#define SESSION_SETS_MAX 16
 
 typedef struct gs_session {
     gs_params params;
@@ -26,12 +28,15 @@ typedef struct gs_session {
     char path[1024];    /* file it was loaded from or saved to, or "" */
     int modified;       /* parameters changed since load/save */
     stiffness_cache stiffness;  /* TVMS tables of both stages */
-    signal_set signals;         /* the last run's signals (n = 0: none) */
-    gs_params run_params;       /* the parameters that run used (with its options) */
+    /* the signal sets, side by side (session_ops.h): each run's and import's */
+    gs_sigset *sets[SESSION_SETS_MAX];
+    gs_params *set_params[SESSION_SETS_MAX];    /* a run set's parameters, NULL for imports */
+    int nsets;
+    int current;                /* the set a bare signal name means, -1: none */
+    unsigned serial;            /* the last serial given to a set or a signal */
+    char last_run[SIGSET_NAME_MAX]; /* the set of the last run, "" when none */
+    gs_params run_params;       /* the parameters the last run used (with its options) */
     gs_params run_base;         /* the session's parameters when it ran */
-    unsigned run_serial;        /* counts runs ... */
-    unsigned import_serial;     /* ... and imports: a view names the one it came from */
-    imported_set imported;      /* signals read from a file (import) */
     analysis_views views;       /* the last spectrum, peaks, maps */
 } gs_session;
 
@@ -52,11 +57,11 @@ int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e)
  * untouched. */
 int session_load(const char *path, gs_params *out, gs_err *e);
 
-/* Is a view computed from the signals the session holds now? */
-static inline int view_current(const gs_session *s, const view_meta *m)
-{
-    return m->serial == (m->from_run ? s->run_serial : s->import_serial);
-}
+/* Is a view computed from a signal the session still holds as it was? */
+int view_current(const gs_session *s, const view_meta *m);
+
+/* The last run's signals, or NULL when there was none (or its set was dropped). */
+const signal_set *session_last_run(const gs_session *s);
 
 /* The session name a file gives: its base name without ".gss". */
 void session_name_from_path(const char *path, char *name, size_t n);

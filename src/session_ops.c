@@ -3,6 +3,8 @@
 #include "session_ops.h"
 #include "strutil.h"
 
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- parameters and session files ------------------------------------- */
@@ -12,27 +14,33 @@
 static int signal_param_check(const gs_session *s, const gs_params *p, gs_err *e)
 {
     const char *name = params_text(p, P_SIGNAL);
-    if (signal_find(name) >= 0)
+    const char *dot = strchr(name, '.');
+    const char *bare = dot ? dot + 1 : name;
+    if (signal_find(bare) >= 0)
         return GS_OK;
     const char *best = NULL;
     int bestd = 1000;
-    for (size_t i = 0; i < s->imported.ncols; i++) {
-        if (!strcmp(s->imported.names[i], name))
-            return GS_OK;
-        int d = edit_distance(name, s->imported.names[i]);
-        if (better_suggestion(name, s->imported.names[i], d, best, bestd)) {
-            best = s->imported.names[i];
-            bestd = d;
+    for (int k = 0; k < s->nsets; k++) {
+        const gs_sigset *set = s->sets[k];
+        for (size_t i = 0; i < set->ncols; i++) {
+            const char *c = set->col[i].name;
+            if (!strcmp(c, bare))
+                return GS_OK;
+            int d = edit_distance(bare, c);
+            if (better_suggestion(bare, c, d, best, bestd)) {
+                best = c;
+                bestd = d;
+            }
         }
     }
     for (int i = 0; i < S_COUNT; i++) {
-        int d = edit_distance(name, signal_name(i));
-        if (better_suggestion(name, signal_name(i), d, best, bestd)) {
+        int d = edit_distance(bare, signal_name(i));
+        if (better_suggestion(bare, signal_name(i), d, best, bestd)) {
             best = signal_name(i);
             bestd = d;
         }
     }
-    if (best && close_enough(name, bestd))
+    if (best && close_enough(bare, bestd))
         return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (did you mean "
                        "'%s'?)", name, best);
     return gs_fail(e, "signal must name a run signal or an imported one, got '%s' (signals lists "
@@ -128,12 +136,27 @@ int session_run_params(const gs_session *s, const run_request *rq, gs_params *ou
     return GS_OK;
 }
 
-int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e)
+int session_run(gs_session *s, const gs_params *p, const char *as, const gs_hooks *h, run_result *r,
+                gs_err *e)
 {
     static const gs_hooks none;
     if (!h)
         h = &none;
     memset(r, 0, sizeof *r);
+    if (!as || !as[0])
+        as = "run";
+    if (!sigset_name_ok(as))
+        return gs_fail(e, "run: as must be a set name (a letter, then letters, digits or _, at most %d), "
+                       "got '%s'", SIGSET_NAME_MAX - 1, as);
+    if (session_set_find(s, as) && !session_set_find(s, as)->from_run)
+        return gs_fail(e, "run: '%s' is an imported set; drop it first or run as=ANOTHER", as);
+    {
+        double dur = params_num(p, P_DURATION), fs = params_num(p, P_FS);
+        size_t n = (size_t)(dur * fs) + 1;
+        if (session_sets_bytes(s, as) > 0 &&
+            session_memory_check(s, "run", as, signal_set_bytes(n), e) != GS_OK)
+            return GS_ERR;
+    }
     /* the model is built from a session whose parameters are the run's */
     gs_params saved = s->params;
     s->params = *p;
@@ -159,11 +182,33 @@ int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result
     signal_set sig;
     if (gearbox_run(&m, &c, &sig, &r->report, e) != GS_OK)
         return GS_ERR;
-    signal_set_free(&s->signals);
-    s->signals = sig;
+    gs_sigset set;
+    memset(&set, 0, sizeof set);
+    str_copy(set.name, as, sizeof set.name);
+    set.from_run = 1;
+    str_copy(set.format, "model", sizeof set.format);
+    snprintf(set.origin, sizeof set.origin, "the model (session %s)", s->name);
+    set.run = malloc(sizeof *set.run);
+    if (!set.run) {
+        signal_set_free(&sig);
+        return gs_fail(e, "run: out of memory");
+    }
+    *set.run = sig;
+    set.speed = SPEED_SIGNAL;
+    str_copy(set.speed_col, "rpm1", sizeof set.speed_col);
+    str_copy(set.speed_source, "the run's rpm1", sizeof set.speed_source);
+    set.mach.has_gears = 1;
+    set.mach.z[0] = params_int(p, P_Z1);
+    set.mach.z[1] = params_int(p, P_Z2);
+    set.mach.z[2] = params_int(p, P_Z3);
+    set.mach.z[3] = params_int(p, P_Z4);
+    if (session_set_insert_params(s, &set, p, e) != GS_OK) {
+        sigset_free(&set);
+        return GS_ERR;
+    }
+    str_copy(s->last_run, as, sizeof s->last_run);
     s->run_params = *p;
     s->run_base = s->params;
-    s->run_serial++;
     r->samples = sig.n;
     r->fs = c.fs;
     r->contact_loss[0] = sig.contact_loss[0];

@@ -62,6 +62,8 @@ int session_save_file(gs_session *s, const char *path, int *replaced, gs_err *e)
  * NULL when not): what the run will use. */
 typedef struct run_request {
     const char *duration, *fs, *speed, *runup, *settle, *solver;
+    const char *as;             /* the set it makes (NULL: "run") */
+    const char *command;        /* the command line, for the set's provenance */
 } run_request;
 
 /* The parameters a run with these options uses, checked (a run-up given
@@ -77,13 +79,13 @@ typedef struct run_result {
 
 /* Integrate the model with parameters p (from session_run_params).  On
  * success, also when interrupted (the samples so far, marked partial), the
- * signals replace the session's and its views of earlier signals become
- * stale.  On failure the session's signals are untouched. */
-int session_run(gs_session *s, const gs_params *p, const gs_hooks *h, run_result *r, gs_err *e);
+ * signals become the set called `as` (NULL: "run"), replacing one of that
+ * name, whose views become stale; it is the current set.  On failure the
+ * session's sets are untouched. */
+int session_run(gs_session *s, const gs_params *p, const char *as, const gs_hooks *h, run_result *r,
+                gs_err *e);
 
 /* ---- signal sets (sigset.h) ------------------------------------------------ */
-
-#define SESSION_SETS_MAX 16
 
 /* The set called name, or NULL; the current set when name is NULL or "". */
 gs_sigset *session_set_find(gs_session *s, const char *name);
@@ -108,6 +110,23 @@ int session_drop(gs_session *s, const char *what, gs_err *e);
 int session_signal_put(gs_session *s, const char *set, const char *name, const char *unit, double *x,
                        size_t n, double fs, double t0, sig_domain dom, const char *source, gs_err *e);
 
+/* session_set_insert for a run: the set keeps a copy of the parameters it
+ * ran with (titles and provenance of its views name them). */
+int session_set_insert_params(gs_session *s, gs_sigset *set, const gs_params *run_params, gs_err *e);
+
+/* A run set's parameters, NULL for an imported set. */
+const gs_params *session_params_of_set(const gs_session *s, const gs_sigset *set);
+
+/* Would `need` more bytes (replacing the set called `replacing`, or NULL)
+ * keep all sets within maxmem?  The message names cmd. */
+int session_memory_check(const gs_session *s, const char *cmd, const char *replacing, size_t need, gs_err *e);
+size_t session_sets_bytes(const gs_session *s, const char *except);
+
+/* Give the set and its columns a new serial (their views become stale). */
+void session_set_stamp(gs_session *s, gs_sigset *set);
+
+void session_sets_free(gs_session *s);
+
 /* ---- measured signals -------------------------------------------------- */
 
 typedef struct import_request {
@@ -117,6 +136,7 @@ typedef struct import_request {
     const char *columns;        /* LIST to keep, in that order, or NULL */
     const char *unit;           /* the columns' unit, or NULL */
     const char *prefix;         /* put before every name, or NULL */
+    const char *as;             /* the set's name, or NULL: the file's base name */
 } import_request;
 
 typedef struct import_result {
@@ -125,10 +145,11 @@ typedef struct import_result {
     char names[512];            /* the signals' names, space separated */
     char scalars[512];          /* a MAT-file's scalars, not used */
     char empties[256];          /* its empty variables, not used */
+    char set[SIGSET_NAME_MAX];  /* the set made */
 } import_result;
 
-/* Read a file's signals; they replace the imported set only when all of it
- * was read, and views of the earlier import become stale. */
+/* Read a file's signals into a new set (session_set_insert), only when
+ * all of it was read. */
 int session_import(gs_session *s, const import_request *rq, import_result *r, gs_err *e);
 
 /* ---- what the model's parameters imply ---------------------------------- */

@@ -81,9 +81,20 @@ static void add_signal_names(void)
 {
     for (int i = 0; i < S_COUNT; i++)
         add_candidate(signal_name(i));
-    const imported_set *im = shell_ctx ? &shell_ctx->session->imported : NULL;
-    for (size_t i = 0; im && i < im->ncols; i++)
-        add_candidate(im->names[i]);
+    const gs_session *se = shell_ctx ? shell_ctx->session : NULL;
+    static char refs[SESSION_SETS_MAX * 8][2 * SIGSET_NAME_MAX];
+    int r = 0;
+    for (int k = 0; se && k < se->nsets; k++) {
+        const gs_sigset *set = se->sets[k];
+        for (size_t i = 0; i < set->ncols; i++) {
+            add_candidate(set->col[i].name);
+            /* SET.NAME for the first few of each set: enough to complete the set's name */
+            if (i < 8 && r < (int)(sizeof refs / sizeof refs[0])) {
+                snprintf(refs[r], sizeof refs[r], "%s.%s", set->name, set->col[i].name);
+                add_candidate(refs[r++]);
+            }
+        }
+    }
 }
 
 /* Values of a parameter: its choices.  Returns 0 when its values are file

@@ -48,7 +48,7 @@ static void fill(sig_column *c, const char *name, const char *unit, double *x, s
     c->domain = dom;
 }
 
-static int check(const gs_sigset *s, const char *name, size_t n, gs_err *e)
+static int check(const char *name, size_t n, gs_err *e)
 {
     if (!sigset_name_ok(name))
         return gs_fail(e, "'%s' is not a signal name: a letter, then letters, digits or _, at most %d",
@@ -61,7 +61,7 @@ static int check(const gs_sigset *s, const char *name, size_t n, gs_err *e)
 int sigset_add(gs_sigset *s, const char *name, const char *unit, double *x, size_t n, double fs,
                double t0, sig_domain dom, const char *source, gs_err *e)
 {
-    if (check(s, name, n, e) != GS_OK)
+    if (check(name, n, e) != GS_OK)
         return GS_ERR;
     if (find(s, name) || (s->run && signal_find(name) >= 0))
         return gs_fail(e, "set '%s' already has a signal '%s'", s->name, name);
@@ -78,7 +78,7 @@ int sigset_put(gs_sigset *s, const char *name, const char *unit, double *x, size
     sig_column *c = sigset_find(s, name);
     if (!c)
         return sigset_add(s, name, unit, x, n, fs, t0, dom, source, e);
-    if (check(s, name, n, e) != GS_OK)
+    if (check(name, n, e) != GS_OK)
         return GS_ERR;
     free(c->x);
     fill(c, name, unit, x, n, fs, t0, dom, source);

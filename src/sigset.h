@@ -39,6 +39,7 @@ typedef struct sig_column {
     double t0;              /* abscissa of x[0] */
     sig_domain domain;
     char source[160];       /* where it came from: "variable X105_DE_time", "filter of ay1 band=...", ... */
+    unsigned serial;        /* given by the session when the samples were put: views name it */
 } sig_column;
 
 /* What the set's peaks may be labelled from: only what its machine has.  A
@@ -67,7 +68,7 @@ typedef struct gs_sigset {
     size_t ncols;           /* imported and derived columns, besides the run's */
     sig_column col[SIGSET_COLS_MAX];
     speed_kind speed;
-    double rpm_const;       /* rad/s when speed == SPEED_CONST */
+    double rpm_const;       /* rpm when speed == SPEED_CONST */
     char speed_col[SIGSET_NAME_MAX];    /* the speed column's name when SPEED_SIGNAL */
     char speed_source[128]; /* "run's rpm1", "rpm=1797 (X105RPM)", "tacho of ch4 ppr=1" */
     machine mach;

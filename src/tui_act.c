@@ -88,7 +88,7 @@ static void *worker(void *arg)
 {
     tui_state *t = arg;
     gs_hooks h = {.interrupt = &gs_interrupted, .progress = on_progress, .arg = t, .progress_every = 0.1};
-    t->run_rc = session_run(t->s, &t->run_p, &h, &t->res, &t->run_err);
+    t->run_rc = session_run(t->s, &t->run_p, t->run_as, &h, &t->res, &t->run_err);
     tui_worker_done = 1;
     tui_wake();
     return NULL;
@@ -103,6 +103,7 @@ static void run_start(tui_state *t, const run_request *rq)
         return;
     }
     t->run_p = p;
+    str_copy(t->run_as, rq->as ? rq->as : "", sizeof t->run_as);
     t->shown = t->s->params;
     str_copy(t->shown_name, t->s->name, sizeof t->shown_name);
     t->prog_t = 0;
@@ -465,15 +466,15 @@ static void act(tui_state *t, tui_action a)
         tui_run_line(t, "stft");
         break;
     case A_PNG: {
-        /* the picture shows what the pane shows: its zoom becomes from= to=
+        /* the picture shows what the pane shows: its zoom becomes f0= f1= or t0= t1=
          * (in s or Hz: a signal without a sampling rate is never zoomed in
          * units the plot would read otherwise) */
         char line[160];
         const double *z = t->zoom[t->view];
         int spec = t->view == VIEW_SPECTRUM;
         if (z[1] > z[0] && !(spec && t->s->views.spec_m.per_sample))
-            snprintf(line, sizeof line, "plot %s from=%.9g%s to=%.9g%s", spec ? "spectrum" : "time", z[0],
-                     spec ? "Hz" : "s", z[1], spec ? "Hz" : "s");
+            snprintf(line, sizeof line, "plot %s %s=%.9g%s %s=%.9g%s", spec ? "spectrum" : "time",
+                     spec ? "f0" : "t0", z[0], spec ? "Hz" : "s", spec ? "f1" : "t1", z[1], spec ? "Hz" : "s");
         else
             snprintf(line, sizeof line, "plot %s", spec ? "spectrum" : "time");
         tui_run_line(t, line);

@@ -76,7 +76,7 @@ const gs_params *tui_params(const tui_state *t)
 int tui_param_stale(const tui_state *t, int id)
 {
     const gs_session *s = t->s;
-    if (t->running || s->signals.n == 0)
+    if (t->running || !session_last_run(s))
         return 0;
     return !param_equal(id, &s->params.v[id], &s->run_base.v[id]);
 }
@@ -338,8 +338,8 @@ int tui_view_span(tui_state *t, int view, double *lo, double *hi)
         *hi = params_num(&t->run_p, P_DURATION);
         return *hi > *lo;
     }
-    const signal_set *sg = &t->s->signals;
-    if (sg->n < 2)
+    const signal_set *sg = session_last_run(t->s);
+    if (!sg || sg->n < 2)
         return 0;
     *lo = sg->v[S_T][0];
     *hi = sg->v[S_T][sg->n - 1];
@@ -403,11 +403,12 @@ static void draw_time(tui_state *t, rect r, rect in)
             y = t->live_y;
             n = t->live_n;
         }
-    } else if (t->s->signals.n && id >= 0) {
-        x = t->s->signals.v[S_T];
-        y = t->s->signals.v[id];
-        n = t->s->signals.n;
-        partial = t->s->signals.partial;
+    } else if (session_last_run(t->s) && id >= 0) {
+        const signal_set *sg = session_last_run(t->s);
+        x = sg->v[S_T];
+        y = sg->v[id];
+        n = sg->n;
+        partial = sg->partial;
     }
     double lo, hi;
     char title[1200];
@@ -449,7 +450,7 @@ static void draw_spectrum(tui_state *t, rect r, rect in)
     double lo, hi;
     if (!tui_view_span(t, VIEW_SPECTRUM, &lo, &hi)) {
         frame(t, r, "spectrum", t->focus == FOCUS_PLOT);
-        centred(t, in, t->s->signals.n ? "no spectrum yet: s computes it" : "no spectrum yet: r runs the model, then s");
+        centred(t, in, session_last_run(t->s) ? "no spectrum yet: s computes it" : "no spectrum yet: r runs the model, then s");
         return;
     }
     if (t->zoom[VIEW_SPECTRUM][1] > t->zoom[VIEW_SPECTRUM][0]) {
@@ -603,7 +604,8 @@ static void draw_status(tui_state *t, rect r)
         return;
     }
     char run[256], spec[256], stale[512] = "";
-    if (s->signals.n == 0) {
+    const signal_set *sg = session_last_run(s);
+    if (!sg) {
         snprintf(run, sizeof run, "run: none");
     } else {
         int nst = 0;
@@ -617,8 +619,7 @@ static void draw_status(tui_state *t, rect r)
         if (nst > 4)
             strncat(stale, " ...", sizeof stale - strlen(stale) - 1);
         snprintf(run, sizeof run, "run: %s%s, %zu samples, %.4g .. %.4g s", nst ? "stale" : "current",
-                 s->signals.partial ? " (partial)" : "", s->signals.n, s->signals.v[S_T][0],
-                 s->signals.v[S_T][s->signals.n - 1]);
+                 sg->partial ? " (partial)" : "", sg->n, sg->v[S_T][0], sg->v[S_T][sg->n - 1]);
         if (nst) {
             char tmp[600];
             snprintf(tmp, sizeof tmp, "  * changed since:%s", stale);

@@ -62,6 +62,7 @@ typedef struct tui_state {
     double *live_t, *live_y;
     size_t live_n, live_cap;
     gs_params run_p;                /* what the run uses */
+    char run_as[SIGSET_NAME_MAX];   /* the set it makes */
     gs_params shown;                /* the session's parameters while it runs */
     char shown_name[128];
     run_result res;

@@ -30,6 +30,7 @@ typedef struct signal_view {
     double rpm_const;           /* the set's constant speed, rpm, or 0 */
     int from_run;
     const gs_sigset *set;       /* the set it belongs to */
+    unsigned serial;            /* of its samples (a view names it: view_current) */
     char name[32], unit[24];
     char ref[2 * SIGSET_NAME_MAX];  /* "SET.NAME" */
 } signal_view;

@@ -15,14 +15,16 @@
 typedef struct view_meta {
     int valid;
     char signal[32];
+    char set[32];           /* the set it belongs to */
     char unit[24];          /* the signal's unit ("" when it has none) */
     int per_sample;         /* no sampling rate known: frequencies in cycles/sample */
+    double fs;              /* the signal's sampling rate (1 when per_sample) */
     int from_run;           /* a run's signal (else imported) */
     double from, to;        /* the span analysed, s (samples when per_sample) */
     int db;                 /* display in dB ... */
     double ref;             /* ... re this value (in the signal's unit) */
     double rpm_lo, rpm_hi, rpm_mean;   /* the speed over the span; 0 when unknown */
-    unsigned serial;        /* of the signals it came from */
+    unsigned serial;        /* of the signal it came from (sig_column.serial, or its run set's) */
     char command[512];
     char origin[256];       /* an imported signal's file */
 } view_meta;
@@ -68,18 +70,5 @@ typedef enum spectral_kind { SPECTRAL_NONE, SPECTRAL_SPECTRUM, SPECTRAL_ORDERSPE
 
 void views_free(analysis_views *v);
 
-#define IMPORT_COLS_MAX 16
-
-typedef struct imported_set {
-    size_t n, ncols;
-    double fs;              /* 0: not known (the file had no time column, none was given) */
-    double rpm;             /* the constant speed given at import, 0 when none */
-    char names[IMPORT_COLS_MAX][32];
-    char units[IMPORT_COLS_MAX][24];
-    double *col[IMPORT_COLS_MAX];
-    char path[1024];
-} imported_set;
-
-void imported_free(imported_set *s);
 
 #endif

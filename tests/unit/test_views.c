@@ -2,6 +2,7 @@
  * signal: what they keep, what a failure leaves, their messages. */
 #include "check.h"
 #include "view_ops.h"
+#include "session_ops.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -9,18 +10,22 @@
 /* An imported sine of amplitude 2 at 50 Hz, 1000 samples at 1 kHz. */
 static void import_sine(gs_session *s, double rpm)
 {
-    imported_set *im = &s->imported;
-    im->n = 1000;
-    im->ncols = 1;
-    im->fs = 1000;
-    im->rpm = rpm;
-    strcpy(im->names[0], "acc");
-    strcpy(im->units[0], "m/s^2");
-    strcpy(im->path, "sine.csv");
-    im->col[0] = malloc(im->n * sizeof *im->col[0]);
-    for (size_t i = 0; i < im->n; i++)
-        im->col[0][i] = 2 * sin(2 * 3.14159265358979323846 * 50 * (double)i / im->fs);
-    s->import_serial++;
+    gs_sigset set;
+    memset(&set, 0, sizeof set);
+    strcpy(set.name, "sine");
+    strcpy(set.origin, "sine.csv");
+    if (rpm > 0) {
+        set.speed = SPEED_CONST;
+        set.rpm_const = rpm;
+    }
+    size_t n = 1000;
+    double *x = malloc(n * sizeof *x);
+    for (size_t i = 0; i < n; i++)
+        x[i] = 2 * sin(2 * 3.14159265358979323846 * 50 * (double)i / 1000);
+    gs_err e;
+    if (sigset_add(&set, "acc", "m/s^2", x, n, 1000, 0, DOM_TIME, "column acc", &e) != GS_OK ||
+        session_set_insert(s, &set, &e) != GS_OK)
+        abort();
 }
 
 static void spectrum_of(spectrum_request *rq, const char *signal)
@@ -83,7 +88,7 @@ void test_views(void)
     rq.a.from.v = 0.5;
     rq.a.to.v = 0.2;
     check_int(view_spectrum_compute(&s, &rq, &r, &e), GS_ERR, "from after to fails");
-    check_str(e.msg, "spectrum: from= and to= must lie in the signal, 0 .. 0.999 s, with from before to",
+    check_str(e.msg, "spectrum: t0= and t1= must lie in the signal, 0 .. 0.999 s, with t0 before t1",
               "from after to: the message");
     rq.a.from.given = rq.a.to.given = 0;
     rq.a.ref.given = 1;
