@@ -43,8 +43,8 @@ static const opt_def *export_choice_opts(const char *what)
 const command_def cmd_export = {
     "export", do_export,
     "export stiffness|signals|campbell|spectrum|peaks|stft|waterfall|rpmmap|ordermap|orderspectrum "
-    "file=PATH [ecc=LIST] [signals=LIST] [t0=] [t1=] [rpm=]",
-    "write computed data to a CSV file",
+    "file=PATH [format=] [set=] [ecc=LIST] [signals=LIST] [t0=] [t1=] [rpm=]",
+    "write computed data to a CSV file (signals also to WAV, FLAC, MAT, UFF)",
     "Writes CSV in the workbench's convention: '#' provenance lines (gearscope\n"
     "and its version, the session, the command, the parameters used), one\n"
     "header line of 'name [unit]' columns, rows with 9 significant digits.\n"
@@ -52,9 +52,12 @@ const command_def cmd_export = {
     "revolution, then one column k1 per eccentricity (ecc=LIST as for\n"
     "stiffness, default the session's), then k2 against the same pinion\n"
     "angle: the data of the paper's Fig. 19.\n"
-    "export signals file=PATH [signals=LIST] [t0=] [t1=]: the last run's\n"
-    "time and the listed signals (default all; signals lists them) over the\n"
-    "span from..to.\n"
+    "export signals file=PATH [format=] [set=NAME] [signals=LIST] [t0=] [t1=]:\n"
+    "the signals of a set (default the current one; signals=SET.NAME,... picks\n"
+    "them) over the span t0..t1, as CSV with time and a '# fs' line, or by\n"
+    "format= or the extension as WAV (24-bit, scaled by a full scale written\n"
+    "in its comment), wavf (32-bit float), FLAC, MAT v5, mat73 (v7.3) or UFF\n"
+    "58; gearscope's import reads each back.\n"
     "export campbell file=PATH [rpm=LO:HI]: the Campbell table, the damped\n"
     "natural frequencies (modes) beside fr1 fr2 fr3, fm1 2fm1 3fm1, fm2 2fm2\n"
     "3fm2 against the pinion speed (default 0 to 1.5 x speed).\n"

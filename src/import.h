@@ -27,6 +27,7 @@ typedef struct import_info {
     char speed_scalar[64];      /* the first scalar that looks like a speed (name ends in rpm), or "" */
     char unused[512];           /* what was named but not read, with why: "s (a struct), m (3 x 4 matrix)" */
     char note[256];             /* what the reader decided that the user should know, or "" */
+    double time_fs;             /* the rate a CSV time column gave (fs= must agree with it), or 0 */
 } import_info;
 
 /* The file's kind from its first bytes (MAT, HDF5, RIFF, FLAC, UFF's "-1"

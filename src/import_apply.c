@@ -153,6 +153,9 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
         return GS_ERR;
     if (o->fs < 0 || !isfinite(o->fs))
         return gs_fail(e, "fs must be a positive rate, got %g Hz", o->fs);
+    /* a time column is data: fs= may not contradict it */
+    if (o->fs > 0 && info->time_fs > 0 && fabs(o->fs - info->time_fs) > 1e-6 * o->fs)
+        return gs_fail(e, "fs=%g Hz contradicts the file's time column (%.9g Hz)", o->fs, info->time_fs);
     /* nothing can fail from here */
     sig_column kept[SIGSET_COLS_MAX];
     int used[SIGSET_COLS_MAX] = {0};

@@ -324,8 +324,8 @@ int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err 
     double fs = fs_given;
     if (rc == GS_OK && c->tcol >= 0 && c->ncols == 1)
         rc = gs_fail(e, "'%s' holds no signal besides its time column '%s'", path, c->name[c->tcol]);
-    if (rc == GS_OK && c->tcol >= 0)
-        rc = time_rate(path, c, fs_given, &fs, e);
+    if (rc == GS_OK && c->tcol >= 0 && (rc = time_rate(path, c, fs_given, &fs, e)) == GS_OK)
+        info->time_fs = fs;
     double t0 = c->tcol >= 0 ? c->x[c->tcol][0] : 0;
     for (size_t i = 0; rc == GS_OK && i < c->ncols; i++) {
         if ((int)i == c->tcol)

@@ -25,6 +25,7 @@
 
 #include <signal.h>
 
+#include "import.h"
 #include "integrate.h"
 #include "session.h"
 
@@ -130,26 +131,18 @@ void session_sets_free(gs_session *s);
 /* ---- measured signals -------------------------------------------------- */
 
 typedef struct import_request {
-    const char *file;           /* CSV, or a level-5 MAT-file (.mat) */
-    double fs;                  /* Hz, 0: from the file's time column, or none */
-    double rpm;                 /* a constant speed for the labels, rad/s, 0: none */
-    const char *columns;        /* LIST to keep, in that order, or NULL */
-    const char *unit;           /* the columns' unit, or NULL */
-    const char *prefix;         /* put before every name, or NULL */
-    const char *as;             /* the set's name, or NULL: the file's base name */
+    const char *file;           /* any format import_read knows (import.h) */
+    import_opts opt;            /* as=, fs=, columns=, rpm=, unit=, sensitivity= */
 } import_request;
 
 typedef struct import_result {
-    size_t ncols, n;
-    double fs;                  /* 0: no sampling rate */
-    char names[512];            /* the signals' names, space separated */
-    char scalars[512];          /* a MAT-file's scalars, not used */
-    char empties[256];          /* its empty variables, not used */
-    char set[SIGSET_NAME_MAX];  /* the set made */
+    char set[SIGSET_NAME_MAX];  /* the set made (now the current one) */
+    int replaced;               /* a set of that name was there and is replaced */
+    import_info info;           /* scalars, the speed offered, what was not used, a note */
 } import_result;
 
-/* Read a file's signals into a new set (session_set_insert), only when
- * all of it was read. */
+/* Read a file into a new set (import_read, import_apply, then
+ * session_set_insert): all of it or nothing; messages start "import: ". */
 int session_import(gs_session *s, const import_request *rq, import_result *r, gs_err *e);
 
 /* ---- what the model's parameters imply ---------------------------------- */

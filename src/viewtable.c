@@ -32,7 +32,7 @@ const view_kind view_kinds[] = {
     {"stiffness", NULL, NULL, export_stiffness, export_stiffness_options, plot_kind_stiffness, Q_NONE, "ecc",
      "the mesh stiffness of both stages over one pinion revolution, per eccentricity (the paper's Fig. 19)"},
     {"signals", NULL, NULL, export_signals, export_signals_options, NULL, Q_NONE, NULL,
-     "the last run's signals over a span"},
+     "a set's signals over a span: csv, wav, flac, mat or uff"},
     {"campbell", NULL, NULL, export_campbell, export_campbell_options, plot_kind_campbell, Q_NONE, "rpm",
      "the Campbell table: the damped modes beside the excitation lines against the pinion speed"},
     {NULL, NULL, NULL, NULL, NULL, NULL, Q_NONE, NULL, NULL},
