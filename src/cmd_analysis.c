@@ -109,6 +109,9 @@ static const opt_def peaks_options[] = {
     OPT_INT_(peaks_request, n, "n", 1, 1000, GS_STR(PEAKS_N_DEFAULT), NULL, "how many peaks, strongest first"),
     OPT_TEXT_(peaks_request, min_db, "min_db", NULL, "none", "drop peaks below this level in dB re the "
               "spectrum's ref"),
+    OPT_TEXT_(peaks_request, f0, "f0", NULL, "the first bin", "the band's start (Hz; orders after "
+              "orderspectrum, s after cepstrum)"),
+    OPT_TEXT_(peaks_request, f1, "f1", NULL, "the last bin", "the band's end"),
     OPT_END,
 };
 
@@ -236,36 +239,59 @@ static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
     if (view_peaks_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
     const analysis_views *v = &ctx->session->views;
-    const view_meta *sm = &v->spec_m;
-    const spectrum *sp = &v->spec;
+    spectral_view w;
+    view_spectral(v, (spectral_kind)v->peaks_kind, &w);
+    const view_meta *sm = w.m;
+    const spectrum *sp = w.sp;
     char unit[96];
-    value_unit(unit, sizeof unit, sm->unit, sp->opts.scale, sm->db, sm->ref, freq_unit(sm));
+    value_unit(unit, sizeof unit, sm->unit, sp->opts.scale, sm->db, sm->ref,
+               w.kind == SPECTRAL_ORDERSPECTRUM ? "order" : freq_unit(sm));
     for (char *c = unit; *c; c++)
         if (*c == ' ')
             *c = '_';   /* one word per column */
-    fprintf(ctx->out, "freq_%s amplitude unit label\n", freq_unit(sm));
+    if (w.kind == SPECTRAL_ORDERSPECTRUM)
+        fprintf(ctx->out, "order amplitude unit label\n");
+    else
+        fprintf(ctx->out, "%s_%s amplitude unit label\n", w.axis, w.axis_unit);
     for (size_t i = 0; i < v->npeaks; i++)
         fprintf(ctx->out, "%-12.6f %-12.6g %s %s\n", v->peaks[i].freq,
                 display_value(v->peaks[i].value, sp->opts.scale, sm->db, sm->ref), unit,
                 v->peaks[i].label[0] ? v->peaks[i].label : "-");
-    if (v->labelled)
-        fprintf(ctx->out, "labels at %.6g rpm: fr1 %.6g, fr2 %.6g, fr3 %.6g, fm1 %.6g, fm2 %.6g Hz, "
-                "within %.3g Hz\n", sm->rpm_mean, v->kin.fr[0], v->kin.fr[1], v->kin.fr[2], v->kin.fm[0],
-                v->kin.fm[1], v->tol);
-    else
+    if (!v->labelled) {
         fprintf(ctx->out, "note: %s\n", r.note);
+        return GS_OK;
+    }
+    const char *tu = w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : w.axis_unit;
+    if (w.kind == SPECTRAL_ORDERSPECTRUM)
+        fprintf(ctx->out, "labels in orders of the reference shaft");
+    else
+        fprintf(ctx->out, "labels at %.6g rpm", sm->rpm_mean);
+    if (v->mach.has_gears)
+        fprintf(ctx->out, ": fr1 %.6g, fr2 %.6g, fr3 %.6g, fm1 %.6g, fm2 %.6g %s", v->kin.fr[0], v->kin.fr[1],
+                v->kin.fr[2], v->kin.fm[0], v->kin.fm[1], w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
+    if (v->mach.has_bearing) {
+        double f = w.kind == SPECTRAL_ORDERSPECTRUM ? 1 : v->shaft_hz;
+        fprintf(ctx->out, "%s fr %.6g, BPFI %.6g, BPFO %.6g, BSF %.6g, FTF %.6g %s", v->mach.has_gears ? ";" : ":",
+                f, v->mach.bpfi * f, v->mach.bpfo * f, v->mach.bsf * f, v->mach.ftf * f,
+                w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
+    }
+    fprintf(ctx->out, ", within %.3g %s\n", v->tol, tu);
     return GS_OK;
 }
 
 const command_def cmd_peaks = {
     "peaks", do_peaks,
-    "peaks [n=10] [min_db=]",
-    "the strongest peaks of the last spectrum, labelled from the kinematics",
-    "The n strongest local maxima of the last spectrum (default 10; min_db=\n"
-    "drops those below that level in dB re the spectrum's ref), strongest\n"
+    "peaks [n=10] [min_db=] [f0=] [f1=]",
+    "the strongest peaks of the last spectrum-like view, labelled from the set's machine",
+    "The n strongest local maxima of the spectrum-like view computed last\n"
+    "(spectrum, envelope, orderspectrum or cepstrum; default 10; min_db=\n"
+    "drops those below that level in dB re the view's ref; f0= and f1=\n"
+    "bound the band searched, in the view's abscissa), strongest\n"
     "first.  Each frequency and value is refined between bins by the\n"
     "parabola through the logarithms of the three bins around the maximum.\n"
-    "Labels come from the gear train at the run's mean speed over the span:\n"
+    "Labels come from the machine of the signal's set (signals shows it): a\n"
+    "run's is the gear train, an imported record's the bearing or teeth given\n"
+    "at import, or none.  A gear train, at the mean speed over the span, gives\n"
     "fr1 fr2 fr3 (shafts, up to 5 fr), fm1 fm2 (meshes) and their harmonics,\n"
     "and sidebands n fm +- m fr (m up to 3, fr a shaft of that mesh), within\n"
     "one bin: the simplest source that fits, then every source at exactly\n"
@@ -592,14 +618,19 @@ int export_peaks(gs_ctx *ctx, int argc, lex_word *argv)
     const char *path;
     if (view_begin(ctx, "peaks", m, argc, argv, &d, &path) != GS_OK)
         return GS_ERR;
+    spectral_view w;
+    view_spectral(v, (spectral_kind)v->peaks_kind, &w);
+    spectrum_scale sc = w.sp->opts.scale;
+    const char *xu = w.kind == SPECTRAL_ORDERSPECTRUM ? "order" : w.axis_unit;
+    fprintf(d.f, "# peaks of the %s\n", w.name);
     if (v->labelled)
-        fprintf(d.f, "# labels at %.9g rpm, within %.6g Hz\n", m->rpm_mean, v->tol);
+        fprintf(d.f, "# labels at %.9g rpm, within %.6g %s\n", m->rpm_mean, v->tol, xu);
     char unit[96];
-    value_unit(unit, sizeof unit, m->unit, v->spec.opts.scale, m->db, m->ref, freq_unit(m));
-    fprintf(d.f, "freq [%s],%s [%s],label\n", freq_unit(m), value_name(v->spec.opts.scale, m->db), unit);
+    value_unit(unit, sizeof unit, m->unit, sc, m->db, m->ref, xu);
+    fprintf(d.f, "%s [%s],%s [%s],label\n", w.axis, xu, value_name(sc, m->db), unit);
     for (size_t i = 0; i < v->npeaks; i++)
-        fprintf(d.f, "%.12g,%.9g,%s\n", v->peaks[i].freq,
-                display_value(v->peaks[i].value, v->spec.opts.scale, m->db, m->ref), v->peaks[i].label);
+        fprintf(d.f, "%.12g,%.9g,%s\n", v->peaks[i].freq, display_value(v->peaks[i].value, sc, m->db, m->ref),
+                v->peaks[i].label);
     return view_commit(ctx, &d, path, v->npeaks, "peaks");
 }
 

@@ -29,8 +29,8 @@ static int axis_range(plot_job *j, const double *axis, size_t n, const char *uni
 
 /* ---- spectrum -------------------------------------------------------------------- */
 
-static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
-                              const char *xname, const char *xunit, int with_peaks)
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                       const char *xname, const char *xunit, int peaks_kind)
 {
     gs_session *s = j->ctx->session;
     const analysis_views *v = &s->views;
@@ -98,7 +98,7 @@ static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *s
     /* each placed label: its box, its peak's x, whether a leader joins them */
     double boxes[12][6];
     int nbox = 0;
-    if (with_peaks && v->peaks_m.valid && v->peaks_of == v->spec_count) {
+    if (peaks_kind && views_peaks_of(v, (spectral_kind)peaks_kind)) {
         for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
             const spectral_peak *p = &v->peaks[i];
             double val = display_value(p->value, sp->opts.scale, db, m->ref);
@@ -398,7 +398,7 @@ int plot_kind_spectrum(plot_job *j)
     if (plot_open(j) != GS_OK)
         return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), 1);
+    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), SPECTRAL_SPECTRUM);
 }
 
 int plot_kind_orderspectrum(plot_job *j)
@@ -406,7 +406,8 @@ int plot_kind_orderspectrum(plot_job *j)
     if (plot_open(j) != GS_OK)
         return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order", 0);
+    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order",
+                              SPECTRAL_ORDERSPECTRUM);
 }
 
 int plot_kind_stft(plot_job *j)

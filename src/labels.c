@@ -8,8 +8,11 @@ size_t peaks_label_machine(spectral_peak *p, size_t n, const machine *m, double 
 {
     for (size_t i = 0; i < n; i++)
         p[i].label[0] = 0;
-    if (!m->has_gears || d != LABEL_HZ || shaft_hz <= 0)
+    if (!m->has_gears || d == LABEL_QUEFRENCY || shaft_hz <= 0)
         return 0;
+    /* orders of the reference shaft are Hz at one revolution per second */
+    if (d == LABEL_ORDER)
+        shaft_hz = 1;
     kinematics kin;
     kinematics_at(shaft_hz * 60, m->z[0], m->z[1], m->z[2], m->z[3], &kin);
     peaks_label(p, n, &kin, tol);

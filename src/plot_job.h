@@ -71,6 +71,12 @@ int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, d
 /* Fix only the left and right edges (before the title, which is centred
  * over the plot area); plot_frame then takes the same l and r. */
 void plot_hmargins(plot_job *j, double l, double r);
+/* A spectrum-like view as a line over its abscissa (xname [xunit]), the
+ * peaks marked when they were found in this very view (peaks_kind: its
+ * spectral_kind, 0: never); `what` names it in the title. */
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                       const char *xname, const char *xunit, int peaks_kind);
+
 /* Data to picture pixels in a framed job. */
 double plot_px(const plot_job *j, double x);
 double plot_py(const plot_job *j, double y);

@@ -5,6 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "view_ops.h"
 #include "strutil.h"
+#include "labels.h"
+#include "session_ops.h"
 
 #include <errno.h>
 #include <math.h>
@@ -107,7 +109,7 @@ int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_re
         return gs_fail(e, "spectrum: %s", ae.msg);
     spectrum_free(&s->views.spec);
     s->views.spec = sp;
-    s->views.spec_count++;
+    views_spectral_made(&s->views, SPECTRAL_SPECTRUM);
     meta_fill(s, &s->views.spec_m, &o, rq->a.command);
     view_speed_over(&o.sv, &o.span, &s->views.spec_m);
     result_fill(&r->a, &o);
@@ -115,15 +117,63 @@ int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_re
     return GS_OK;
 }
 
+int view_spectral(const analysis_views *v, spectral_kind k, spectral_view *out)
+{
+    memset(out, 0, sizeof *out);
+    out->kind = k;
+    switch (k) {
+    case SPECTRAL_SPECTRUM:
+        *out = (spectral_view){k, "spectrum", &v->spec_m, &v->spec, "freq", "Hz"};
+        break;
+    case SPECTRAL_ORDERSPECTRUM:
+        *out = (spectral_view){k, "orderspectrum", &v->orderspec_m, &v->orderspec, "order", "order"};
+        break;
+    case SPECTRAL_ENVELOPE:
+        *out = (spectral_view){k, "envelope", &v->env_m, &v->env, "freq", "Hz"};
+        break;
+    case SPECTRAL_CEPSTRUM:
+        *out = (spectral_view){k, "cepstrum", &v->cep_m, &v->cep, "quefrency", "s"};
+        break;
+    default:
+        return GS_ERR;
+    }
+    if (out->m->per_sample)
+        out->axis_unit = k == SPECTRAL_CEPSTRUM ? "samples" : k == SPECTRAL_ORDERSPECTRUM ? "order" : "cycles/sample";
+    return out->m->valid ? GS_OK : GS_ERR;
+}
+
+/* f0= or f1= of peaks in the view's abscissa: Hz (with units) for a
+ * spectrum, orders for an order spectrum, s for a cepstrum. */
+static int band_edge(const spectral_view *w, const char *name, const char *text, double *out, gs_err *e)
+{
+    gs_err qe;
+    if (w->kind == SPECTRAL_ORDERSPECTRUM || w->m->per_sample) {
+        char *end;
+        errno = 0;
+        double d = strtod(text, &end);
+        if (!*text || *end || errno || !isfinite(d) || d < 0)
+            return gs_fail(e, "peaks: %s must be a number of %s (the %s's abscissa), got '%s'", name,
+                           w->axis_unit, w->name, text);
+        *out = d;
+        return GS_OK;
+    }
+    quantity_kind q = w->kind == SPECTRAL_CEPSTRUM ? Q_TIME : Q_FREQ;
+    if (quantity_parse(text, q, q == Q_TIME ? "s" : "Hz", name, out, &qe) != GS_OK)
+        return gs_fail(e, "peaks: %s", qe.msg);
+    return GS_OK;
+}
+
 int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, gs_err *e)
 {
     analysis_views *v = &s->views;
-    if (!v->spec_m.valid)
-        return gs_fail(e, "peaks: no spectrum yet: compute one first (spectrum)");
+    spectral_view w;
+    if (view_spectral(v, (spectral_kind)v->spectral_last, &w) != GS_OK)
+        return gs_fail(e, "peaks: no spectrum yet: compute one first (spectrum, envelope, orderspectrum or "
+                       "cepstrum)");
     long n = rq->n.given ? rq->n.v : PEAKS_N_DEFAULT;
     double min_value = 0;
-    const spectrum *sp = &v->spec;
-    const view_meta *sm = &v->spec_m;
+    const spectrum *full = w.sp;
+    const view_meta *sm = w.m;
     if (rq->min_db.given) {
         const char *t = rq->min_db.v;
         char *end;
@@ -131,42 +181,74 @@ int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, 
         double d = strtod(t, &end);
         if (!*t || *end || errno || !isfinite(d))
             return gs_fail(e, "peaks: min_db must be a level in dB re %g %s, got '%s'", sm->ref, sm->unit, t);
-        min_value = sm->ref * pow(10, d / (scale_is_power(sp->opts.scale) ? 10 : 20));
+        min_value = sm->ref * pow(10, d / (scale_is_power(full->opts.scale) ? 10 : 20));
     }
+    /* the band: the bins [k0, k1) searched, each peak's neighbours inside */
+    double lo = full->freq[0], hi = full->freq[full->nbins - 1];
+    if (rq->f0.given && band_edge(&w, "f0", rq->f0.v, &lo, e) != GS_OK)
+        return GS_ERR;
+    if (rq->f1.given && band_edge(&w, "f1", rq->f1.v, &hi, e) != GS_OK)
+        return GS_ERR;
+    size_t k0 = 0, k1 = full->nbins;
+    while (k0 < full->nbins && full->freq[k0] < lo)
+        k0++;
+    while (k1 > k0 && full->freq[k1 - 1] > hi)
+        k1--;
+    if (k1 < k0 + 3)
+        return gs_fail(e, "peaks: f0= .. f1= must hold at least 3 bins of the %s (%.6g .. %.6g %s, bins %.6g "
+                       "apart)", w.name, full->freq[0], full->freq[full->nbins - 1], w.axis_unit, full->df);
+    spectrum band = *full;
+    band.freq = full->freq + k0;
+    band.value = full->value + k0;
+    band.nbins = k1 - k0;
     spectral_peak *pk = malloc((size_t)n * sizeof *pk);
     if (!pk)
         return gs_fail(e, "peaks: out of memory");
-    size_t count = peaks_find(sp, min_value, pk, (size_t)n);
-    /* labels need one speed: the run's, steady over the span */
-    r->note[0] = '\0';
+    size_t count = peaks_find(&band, min_value, pk, (size_t)n);
+    for (size_t i = 0; i < count; i++)
+        pk[i].bin += k0;
+    /* labels: from the set's machine, at one speed (steady over the span) */
     int labelled = 0;
+    machine mach;
+    memset(&mach, 0, sizeof mach);
     kinematics kin;
     memset(&kin, 0, sizeof kin);
-    double tol = sp->df;
-    if (sm->per_sample) {
+    double tol = full->df * (w.kind == SPECTRAL_CEPSTRUM ? 2 : 1), shaft = sm->rpm_mean / 60;
+    const gs_sigset *set = session_set_find_const(s, sm->set[0] ? sm->set : "\001");
+    label_domain dom = w.kind == SPECTRAL_ORDERSPECTRUM ? LABEL_ORDER
+                       : w.kind == SPECTRAL_CEPSTRUM ? LABEL_QUEFRENCY : LABEL_HZ;
+    if (set)
+        mach = set->mach;
+    if (!set) {
+        snprintf(r->note, sizeof r->note, "the set '%s' was dropped: the peaks are unlabelled", sm->set);
+    } else if (!mach.has_gears && !mach.has_bearing) {
+        snprintf(r->note, sizeof r->note, "set '%s' has no machine (no gears, no bearing): the peaks are "
+                 "unlabelled (import with bpfi= ... or teeth=, or set the bearing before import)", set->name);
+    } else if (sm->per_sample && dom != LABEL_ORDER) {
         snprintf(r->note, sizeof r->note, "no sampling rate: the peaks are unlabelled");
-    } else if (sm->rpm_mean <= 0) {
+    } else if (dom != LABEL_ORDER && sm->rpm_mean <= 0) {
         snprintf(r->note, sizeof r->note, "'%s' has no speed: the peaks are unlabelled (import rpm= gives one)",
                  sm->signal);
-    } else if (sm->rpm_hi - sm->rpm_lo > 0.01 * sm->rpm_mean) {
+    } else if (dom != LABEL_ORDER && sm->rpm_hi - sm->rpm_lo > 0.01 * sm->rpm_mean) {
         snprintf(r->note, sizeof r->note, "the speed varies over the span (%.6g .. %.6g rpm): the peaks are "
                  "unlabelled (orderspectrum and rpmmap follow a varying speed)", sm->rpm_lo, sm->rpm_hi);
     } else {
-        /* the teeth the run had, or the session's for an imported signal */
-        const gs_params *p = sm->from_run ? &s->run_params : &s->params;
-        kinematics_at(sm->rpm_mean, params_int(p, P_Z1), params_int(p, P_Z2), params_int(p, P_Z3),
-                      params_int(p, P_Z4), &kin);
-        peaks_label(pk, count, &kin, tol);
+        if (mach.has_gears)
+            kinematics_at(dom == LABEL_ORDER ? 60 : sm->rpm_mean, mach.z[0], mach.z[1], mach.z[2], mach.z[3], &kin);
+        peaks_label_machine(pk, count, &mach, dom == LABEL_ORDER ? 1 : shaft, tol, dom);
         labelled = 1;
     }
     free(v->peaks);
     v->peaks = pk;
     v->npeaks = count;
     v->labelled = labelled;
+    v->mach = mach;
     v->kin = kin;
+    v->shaft_hz = shaft;
     v->tol = tol;
     v->peaks_m = *sm;
-    v->peaks_of = v->spec_count;
+    v->peaks_kind = w.kind;
+    v->peaks_of = v->spectral_made[w.kind];
     str_copy(v->peaks_m.command, rq->command ? rq->command : "", sizeof v->peaks_m.command);
     return GS_OK;
 }
@@ -352,6 +434,7 @@ int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_res
         return gs_fail(e, "orderspectrum: %s", ae.msg);
     spectrum_free(&s->views.orderspec);
     s->views.orderspec = sp;
+    views_spectral_made(&s->views, SPECTRAL_ORDERSPECTRUM);
     meta_fill(s, &s->views.orderspec_m, &o, rq->a.command);
     view_speed_over(&o.sv, &o.span, &s->views.orderspec_m);
     r->strongest = strongest_bin(&sp);

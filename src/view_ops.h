@@ -99,8 +99,22 @@ int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_re
 typedef struct peaks_request {
     opt_int n;                  /* how many, strongest first */
     opt_text min_db;            /* a level in dB re the spectrum's ref */
+    opt_text f0, f1;            /* the band searched, in the view's abscissa (Hz, orders or s) */
     const char *command;
 } peaks_request;
+
+/* The spectrum-like view of kind k (spectrum, order spectrum, envelope
+ * spectrum, cepstrum): its meta and values (NULL when k has none), what
+ * its abscissa is called ("freq", "order", "quefrency") and its unit. */
+typedef struct spectral_view {
+    spectral_kind kind;
+    const char *name;           /* the command that makes it */
+    const view_meta *m;
+    const spectrum *sp;
+    const char *axis;           /* "freq", "order", "quefrency" */
+    const char *axis_unit;      /* "Hz" (or "cycles/sample"), "order", "s" (or "samples") */
+} spectral_view;
+int view_spectral(const analysis_views *v, spectral_kind k, spectral_view *out);
 typedef struct peaks_result {
     char note[256];             /* why the peaks are unlabelled, when they are */
 } peaks_result;

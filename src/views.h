@@ -11,6 +11,7 @@
 #define VIEWS_H
 
 #include "analysis.h"
+#include "sigset.h"
 
 typedef struct view_meta {
     int valid;
@@ -32,14 +33,17 @@ typedef struct view_meta {
 typedef struct analysis_views {
     view_meta spec_m;
     spectrum spec;
-    unsigned spec_count;    /* spectra computed so far */
-    unsigned peaks_of;      /* the spec_count the peaks were found in */
+    unsigned spectral_made[5];  /* per spectral_kind: how many were computed */
+    int peaks_kind;         /* the spectral_kind the peaks were found in ... */
+    unsigned peaks_of;      /* ... and which of them (its spectral_made) */
     view_meta peaks_m;
     spectral_peak *peaks;
     size_t npeaks;
     int labelled;
-    kinematics kin;
-    double tol;             /* the labels' tolerance, Hz */
+    machine mach;           /* what the labels came from */
+    kinematics kin;         /* its gear train's frequencies, when it has one */
+    double shaft_hz;        /* the reference shaft's speed the labels used */
+    double tol;             /* the labels' tolerance, in the view's abscissa */
     view_meta stft_m;
     tf_map stft;
     view_meta wf_m;
@@ -67,6 +71,19 @@ typedef struct analysis_views {
 /* The spectrum-like views, which peaks reads: the one computed last. */
 typedef enum spectral_kind { SPECTRAL_NONE, SPECTRAL_SPECTRUM, SPECTRAL_ORDERSPECTRUM, SPECTRAL_ENVELOPE,
                              SPECTRAL_CEPSTRUM } spectral_kind;
+
+/* A spectrum-like view was just stored: peaks reads it next. */
+static inline void views_spectral_made(analysis_views *v, spectral_kind k)
+{
+    v->spectral_made[k]++;
+    v->spectral_last = k;
+}
+
+/* Were the peaks found in the view of kind k as it is now? */
+static inline int views_peaks_of(const analysis_views *v, spectral_kind k)
+{
+    return v->peaks_m.valid && v->peaks_kind == (int)k && v->peaks_of == v->spectral_made[k];
+}
 
 void views_free(analysis_views *v);
 

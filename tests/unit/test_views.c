@@ -75,13 +75,13 @@ void test_views(void)
     check_rel(v->spec.freq[r.strongest], 50, 1e-9, "the strongest bin is the sine's");
     check_rel(v->spec.value[r.strongest], 2, 2e-3, "read at peak scaling as its amplitude (flattop)");
     const double *kept = v->spec.value;
-    unsigned count = v->spec_count;
+    unsigned count = v->spectral_made[SPECTRAL_SPECTRUM];
 
     /* a failure leaves the last view in place */
     rq.a.nfft.given = 1;
     rq.a.nfft.v = 5000;
     check_int(view_spectrum_compute(&s, &rq, &r, &e), GS_ERR, "nfft above the span fails");
-    CHECK_REPORT(v->spec.value == kept && v->spec_count == count && v->spec_m.valid,
+    CHECK_REPORT(v->spec.value == kept && v->spectral_made[SPECTRAL_SPECTRUM] == count && v->spec_m.valid,
                  "a failed spectrum leaves the last one in place");
     rq.a.nfft.given = 0;
     rq.a.from.given = rq.a.to.given = 1;
@@ -105,7 +105,7 @@ void test_views(void)
     check_rel(v->peaks[0].freq, 50, 1e-6, "the strongest at the sine's frequency");
     const spectral_peak *kept_peaks = v->peaks;
     check_int(v->labelled, 0, "unlabelled without a speed");
-    check_str(pr.note, "'acc' has no speed: the peaks are unlabelled (import rpm= gives one)", "the note");
+    check_str(pr.note, "set 'sine' has no machine (no gears, no bearing): the peaks are unlabelled (import with bpfi= ... or teeth=, or set the bearing before import)", "the note");
     check_str(v->peaks_m.command, "peaks n=3", "the peaks keep their command line");
     pq.min_db = (opt_text){1, "loud"};
     check_int(view_peaks_compute(&s, &pq, &pr, &e), GS_ERR, "min_db not a level fails");
