@@ -10,7 +10,7 @@ typedef struct import_options {
     opt_num fs;
     opt_text columns;
     opt_num rpm;
-    opt_text unit, prefix;
+    opt_text unit, prefix, as;
 } import_options;
 
 static const opt_def import_option_table[] = {
@@ -21,6 +21,7 @@ static const opt_def import_option_table[] = {
     OPT_QUANTITY_(import_options, rpm, "rpm", Q_SPEED, "rpm", NULL, "none", "a constant speed (labels peaks)"),
     OPT_TEXT_(import_options, unit, "unit", NULL, "the file's, else none", "the columns' unit"),
     OPT_TEXT_(import_options, prefix, "prefix", NULL, "none", "put before every name"),
+    OPT_TEXT_(import_options, as, "as", NULL, "the file's base name", "the signal set it makes"),
     OPT_END,
 };
 
@@ -31,7 +32,8 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         return GS_ERR;
     if (!o.file.given || !o.file.v[0])
         return cmd_fail(ctx, "import needs file=PATH (a CSV file or a level 5 MAT-file)");
-    import_request rq = {.file = o.file.v, .columns = o.columns.v, .unit = o.unit.v, .prefix = o.prefix.v};
+    import_request rq = {.file = o.file.v, .columns = o.columns.v, .unit = o.unit.v, .prefix = o.prefix.v,
+                          .as = o.as.v};
     if (o.fs.given) {
         rq.fs = o.fs.v;
         if (!(rq.fs > 0))

@@ -221,8 +221,8 @@ static int do_status(gs_ctx *ctx, int argc, lex_word *argv)
         const gs_sigset *set = s->sets[i];
         if (set->from_run)
             continue;
-        status_row(ctx, w, "imported", "set %s: %zu signals of %zu samples from %s", set->name, set->ncols,
-                   set->ncols ? set->col[0].n : 0, set->origin);
+        status_row(ctx, w, "imported", "set %s: %zu signal%s of %zu samples from %s", set->name, set->ncols,
+                   set->ncols == 1 ? "" : "s", set->ncols ? set->col[0].n : 0, set->origin);
     }
     for (int i = 0; view_at(i); i++) {
         const view_kind *k = view_at(i);

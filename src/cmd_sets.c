@@ -71,12 +71,12 @@ static int do_signals(gs_ctx *ctx, int argc, lex_word *argv)
     const gs_session *s = ctx->session;
     if (s->nsets == 0)
         return cmd_fail(ctx, "no signals yet: run the model (run) or import a file (import)");
-    if (argc > 2)
-        return cmd_fail(ctx, "signals takes at most one set name, got %d words", argc - 1);
-    if (argc == 2) {
-        const gs_sigset *set = session_set_find_const(s, argv[1].text);
+    if (argc > 1)
+        return cmd_fail(ctx, "signals takes at most one set name, got %d words", argc);
+    if (argc == 1) {
+        const gs_sigset *set = session_set_find_const(s, argv[0].text);
         if (!set)
-            return cmd_fail(ctx, "signals: no signal set '%s' (signals lists them)", argv[1].text);
+            return cmd_fail(ctx, "signals: no signal set '%s' (signals lists them)", argv[0].text);
         list_set(ctx, set, set == s->sets[s->current]);
         return GS_OK;
     }
@@ -108,11 +108,11 @@ const command_def cmd_signals = {
 
 static int do_drop(gs_ctx *ctx, int argc, lex_word *argv)
 {
-    if (argc != 2)
+    if (argc != 1 || argv[0].eq > 0)
         return cmd_fail(ctx, "drop takes one set name, or SET.NAME for one signal (signals lists them)");
-    if (session_drop(ctx->session, argv[1].text, &ctx->err) != GS_OK)
+    if (session_drop(ctx->session, argv[0].text, &ctx->err) != GS_OK)
         return GS_ERR;
-    fprintf(ctx->out, "drop: %s removed\n", argv[1].text);
+    fprintf(ctx->out, "drop: %s removed\n", argv[0].text);
     return GS_OK;
 }
 

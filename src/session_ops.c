@@ -3,6 +3,7 @@
 #include "session_ops.h"
 #include "strutil.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -151,8 +152,9 @@ int session_run(gs_session *s, const gs_params *p, const char *as, const gs_hook
     if (session_set_find(s, as) && !session_set_find(s, as)->from_run)
         return gs_fail(e, "run: '%s' is an imported set; drop it first or run as=ANOTHER", as);
     {
-        double dur = params_num(p, P_DURATION), fs = params_num(p, P_FS);
-        size_t n = (size_t)(dur * fs) + 1;
+        /* the samples kept: from settle to the end */
+        double dur = params_num(p, P_DURATION) - params_num(p, P_SETTLE), fs = params_num(p, P_FS);
+        size_t n = (size_t)(fmax(dur, 0) * fs) + 1;
         if (session_sets_bytes(s, as) > 0 &&
             session_memory_check(s, "run", as, signal_set_bytes(n), e) != GS_OK)
             return GS_ERR;
