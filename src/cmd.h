@@ -114,6 +114,11 @@ double display_value(double v, spectrum_scale s, int db, double ref);
 const char *freq_unit(const view_meta *m);
 const char *time_unit(const view_meta *m);
 
+/* The spectrum-like view of kind k computed again for another signal, with
+ * the options the view was computed with (its command line), not kept:
+ * plot's overlays (signals=A,B).  Fails with the analysis's own message. */
+int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum *out, view_meta *m);
+
 /* The prompt's history file (GEARSCOPE_HISTORY, else ~/.gearscope_history)
  * into buf; 0 when there is none (history off, or no HOME). */
 int history_file(char *buf, size_t n);

@@ -679,3 +679,47 @@ int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
     return export_map(ctx, argc, argv, "ordermap", &v->ordermap_m, &v->ordermap, "rpm", "rpm", "order",
                       "order");
 }
+
+/* ---- overlays -------------------------------------------------------------------- */
+
+int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum *out, view_meta *m)
+{
+    const analysis_views *v = &ctx->session->views;
+    spectral_view w;
+    if (view_spectral(v, k, &w) != GS_OK)
+        return cmd_fail(ctx, "plot: no %s to overlay yet", k == SPECTRAL_NONE ? "view" : w.name);
+    /* the view's own command line, with signal= the one asked for: the
+     * overlay is computed exactly as the view was */
+    lex_line line;
+    gs_err le;
+    if (lex_split(w.m->command, NULL, &line, &le) != GS_OK || line.ncmd != 1 || line.cmd[0].argc < 1)
+        return cmd_fail(ctx, "plot: cannot read back the %s's command line '%s'", w.name, w.m->command);
+    lex_cmd *c = &line.cmd[0];
+    lex_word words[64];
+    int n = 0;
+    for (int i = 1; i < c->argc && n < 63; i++)
+        if (!(c->argv[i].eq == 6 && !strncmp(c->argv[i].text, "signal", 6)))
+            words[n++] = c->argv[i];
+    char sigword[2 * SIGSET_NAME_MAX + 8];
+    snprintf(sigword, sizeof sigword, "signal=%s", signal);
+    words[n++] = (lex_word){sigword, 6};
+    int rc = GS_ERR;
+    char cmdline[512];
+    if (k == SPECTRAL_SPECTRUM) {
+        spectrum_request rq;
+        spectrum_result r;
+        if (analysis_options(ctx, "spectrum", spectrum_options, n, words, &rq, &rq.a.command, cmdline,
+                             sizeof cmdline) == GS_OK)
+            rc = view_spectrum_make(ctx->session, &rq, out, m, &r, &ctx->err);
+    } else if (k == SPECTRAL_ORDERSPECTRUM) {
+        order_request rq;
+        order_result r;
+        if (analysis_options(ctx, "orderspectrum", orderspectrum_options, n, words, &rq, &rq.a.command, cmdline,
+                             sizeof cmdline) == GS_OK)
+            rc = view_orderspectrum_make(ctx->session, &rq, out, m, &r, &ctx->err);
+    } else {
+        cmd_fail(ctx, "plot: overlays of the %s are not made yet", w.name);
+    }
+    lex_free(&line);
+    return rc;
+}

@@ -29,10 +29,7 @@ static int plot_option_applies(const view_kind *k, const opt_def *o)
     for (int i = 0; i < 3; i++)
         if (!strcmp(o->name, range_opts[i][0]) || !strcmp(o->name, range_opts[i][1]))
             return k->plot_range == range_kinds[i];
-    for (const view_kind *other = view_kinds; other->name; other++)
-        if (other->plot_option && !strcmp(other->plot_option, o->name))
-            return other == k;
-    return 1;
+    return view_kind_takes(k, o->name);
 }
 
 /* help CMD WORD: one of the command's choices (plot's kinds, export's

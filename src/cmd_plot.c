@@ -40,7 +40,7 @@ static const opt_def plot_options[] = {
     OPT_PARAM_(plot_request, db, "db", P_DB, NULL, "the view's; colour maps on", "levels in dB"),
     OPT_TEXT_(plot_request, size, "size", "1200x800", NULL, "WxH in pixels"),
     OPT_TEXT_(plot_request, signals, "signals", NULL, "the signal parameter",
-              "plot time: the signals, stacked"),
+              "the signals (SET.NAME): stacked by plot time, overlaid by the spectra"),
     OPT_TEXT_(plot_request, orders, "orders", NULL, "fm1, 2fm1 and fm2", "plot rpmmap: order lines, or none"),
     OPT_TEXT_(plot_request, ecc, "ecc", "0,50,100um", NULL, "plot stiffness: the eccentricities"),
     OPT_TEXT_(plot_request, rpm, "rpm", NULL, "0 to 1.5 x speed", "plot campbell: the speeds LO:HI"),
@@ -155,7 +155,9 @@ int plot_open(plot_job *j)
         const gs_sigset *set = j->set;
         if (!set && j->m && j->m->set[0])
             set = session_set_find_const(s, j->m->set);
-        if (set && !set->from_run)
+        if (j->name_base[0])
+            snprintf(j->path, sizeof j->path, "%.800s/%.95s-%s.png", dir, j->name_base, kind);
+        else if (set && !set->from_run)
             snprintf(j->path, sizeof j->path, "%.800s/%.31s-%s.png", dir, set->name, kind);
         else if (set && strcmp(set->name, "run"))
             snprintf(j->path, sizeof j->path, "%.800s/%.127s-%.31s-%s.png", dir, s->name, set->name, kind);
@@ -698,12 +700,15 @@ static int do_plot(gs_ctx *ctx, int argc, lex_word *argv)
         return GS_ERR;
     /* options that belong to other kinds */
     for (const opt_def *o = plot_options; o->name; o++) {
+        if (view_kind_takes(k, o->name) || !opts_given(o, &rq))
+            continue;
+        char owners[128] = "";
         const view_kind *owner;
         for (int i = 0; (owner = plot_kind_at(i)); i++)
-            if (owner->plot_option && !strcmp(owner->plot_option, o->name))
-                break;
-        if (owner && owner != k && opts_given(o, &rq))
-            return cmd_fail(ctx, "plot %s: %s= applies to plot %s", k->name, o->name, owner->name);
+            if (view_kind_lists(owner, o->name) && strlen(owners) + strlen(owner->name) + 8 < sizeof owners)
+                snprintf(owners + strlen(owners), sizeof owners - strlen(owners), "%splot %s",
+                         owners[0] ? ", " : "", owner->name);
+        return cmd_fail(ctx, "plot %s: %s= applies to %s", k->name, o->name, owners);
     }
     const view_meta *m = k->meta ? k->meta(&ctx->session->views) : NULL;
     const char *needs = k->computed_by ? k->computed_by->name : k->name;

@@ -5,6 +5,7 @@
  * they draw in, its labels and its layout report). */
 #define _POSIX_C_SOURCE 200809L
 #include "plot_job.h"
+#include "view_ops.h"
 #include "strutil.h"
 
 #include <math.h>
@@ -29,21 +30,11 @@ static int axis_range(plot_job *j, const double *axis, size_t n, const char *uni
 
 /* ---- spectrum -------------------------------------------------------------------- */
 
-int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
-                       const char *xname, const char *xunit, int peaks_kind)
+/* The maximum of each pixel column of the bins [k0, k1): every peak stays. */
+static size_t reduce_columns(const spectrum *sp, const view_meta *m, int db, size_t k0, size_t k1, size_t cols,
+                             double *buf, double *top)
 {
-    gs_session *s = j->ctx->session;
-    const analysis_views *v = &s->views;
-    int db = j->db_given ? j->db : m->db;
-    size_t k0, k1;
-    if (axis_range(j, sp->freq, sp->nbins, xunit, &k0, &k1) != GS_OK)
-        return GS_ERR;
-    /* the maximum of each pixel column: every peak stays */
-    size_t cols = (size_t)j->width, n = k1 - k0, pts = n <= 2 * cols ? n : cols;
-    double *buf = malloc(2 * pts * sizeof *buf);
-    if (!buf)
-        return plot_fail(j, "plot %s: out of memory", j->kind);
-    double top = -INFINITY;
+    size_t n = k1 - k0, pts = n <= 2 * cols ? n : cols;
     for (size_t c = 0; c < pts; c++) {
         size_t lo = k0 + n * c / pts, hi = k0 + n * (c + 1) / pts, best = lo;
         for (size_t k = lo; k < hi; k++)
@@ -52,14 +43,82 @@ int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, cons
         double val = display_value(sp->value[best], sp->opts.scale, db, m->ref);
         buf[2 * c] = sp->freq[best];
         buf[2 * c + 1] = isfinite(val) ? val : NAN;
-        if (isfinite(val) && val > top)
-            top = val;
+        if (isfinite(val) && val > *top)
+            *top = val;
     }
-    char head[256], title[600], ylab[160], unit[96], span[96];
+    return pts;
+}
+
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                       const char *xname, const char *xunit, int peaks_kind)
+{
+    return plot_spectra(j, 1, &m, &sp, what, xname, xunit, peaks_kind);
+}
+
+int plot_spectra(plot_job *j, int nsp, const view_meta *const *ms, const spectrum *const *sps, const char *what,
+                 const char *xname, const char *xunit, int peaks_kind)
+{
+    gs_session *s = j->ctx->session;
+    const analysis_views *v = &s->views;
+    const view_meta *m = ms[0];
+    const spectrum *sp = sps[0];
+    int db = j->db_given ? j->db : m->db;
+    size_t k0, k1;
+    if (axis_range(j, sp->freq, sp->nbins, xunit, &k0, &k1) != GS_OK)
+        return GS_ERR;
+    size_t cols = (size_t)j->width, pts;
+    size_t npts[PLOT_OVERLAYS_MAX] = {0};
+    double *bufs[PLOT_OVERLAYS_MAX] = {NULL};
+    double top = -INFINITY;
+    for (int i = 0; i < nsp; i++) {
+        /* each curve over the first's abscissa range, at its own bins */
+        size_t a = 0, b = sps[i]->nbins;
+        while (a < b && sps[i]->freq[a] < sp->freq[k0])
+            a++;
+        while (b > a && sps[i]->freq[b - 1] > sp->freq[k1 - 1])
+            b--;
+        bufs[i] = malloc(2 * (2 * cols + 2) * sizeof *bufs[i]);
+        if (!bufs[i]) {
+            for (int q = 0; q < i; q++)
+                free(bufs[q]);
+            return plot_fail(j, "plot %s: out of memory", j->kind);
+        }
+        npts[i] = b > a ? reduce_columns(sps[i], ms[i], db, a, b, cols, bufs[i], &top) : 0;
+    }
+    double *buf = bufs[0];
+    pts = npts[0];
+    char head[256], title[600], ylab[160], unit[96], span[96], names[200] = "";
     plot_title_head(s, m, head, sizeof head);
+    int several = 0;
+    for (int i = 1; i < nsp; i++)
+        several |= strcmp(ms[i]->set, m->set) != 0;
+    if (several) {
+        /* each set once, with where it came from */
+        size_t u = 0;
+        head[0] = 0;
+        for (int i = 0; i < nsp && u + 1 < sizeof head; i++) {
+            int seen = 0;
+            for (int q = 0; q < i; q++)
+                seen |= !strcmp(ms[q]->set, ms[i]->set);
+            if (seen)
+                continue;
+            const char *base = strrchr(ms[i]->origin, '/');
+            u += (size_t)snprintf(head + u, sizeof head - u, "%s%.31s: %.60s", u ? "; " : "", ms[i]->set,
+                                  ms[i]->from_run ? "model" : base ? base + 1 : ms[i]->origin);
+        }
+    }
     value_unit(unit, sizeof unit, m->unit, sp->opts.scale, db, m->ref, xunit);
     plot_span(span, sizeof span, m->from, m->to, plot_view_fs(s, m), time_unit(m));
-    snprintf(title, sizeof title, "%s | %s of %s, %s, %s, bins %.4g %s%s", head, what, m->signal, span,
+    for (int i = 0; i < nsp; i++) {
+        char one[80];
+        if (nsp > 1)
+            snprintf(one, sizeof one, "%s%.31s.%.31s", i ? ", " : "", ms[i]->set, ms[i]->signal);
+        else
+            snprintf(one, sizeof one, "%.31s", ms[i]->signal);
+        if (strlen(names) + strlen(one) + 1 < sizeof names)
+            strcat(names, one);
+    }
+    snprintf(title, sizeof title, "%s | %s of %s, %s, %s, bins %.4g %s%s", head, what, names, span,
              window_name(sp->opts.window), sp->df, xunit, sp->segments > 1 ? ", averaged" : "");
     snprintf(ylab, sizeof ylab, "%s [%s]",
              sp->opts.scale == SCALE_PEAK ? "amplitude (peak)" : sp->opts.scale == SCALE_RMS ? "amplitude (rms)"
@@ -98,7 +157,7 @@ int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, cons
     /* each placed label: its box, its peak's x, whether a leader joins them */
     double boxes[12][6];
     int nbox = 0;
-    if (peaks_kind && views_peaks_of(v, (spectral_kind)peaks_kind)) {
+    if (nsp == 1 && peaks_kind && views_peaks_of(v, (spectral_kind)peaks_kind)) {
         for (size_t i = 0; i < v->npeaks && i < 12 && rc == GS_OK; i++) {
             const spectral_peak *p = &v->peaks[i];
             double val = display_value(p->value, sp->opts.scale, db, m->ref);
@@ -152,12 +211,97 @@ int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, cons
             }
         }
     }
-    if (rc == GS_OK)
+    if (rc == GS_OK && nsp == 1) {
         rc = plot_gp(j, "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lc rgb "
                 "'#1f4e99' notitle\n", pts);
+        if (rc == GS_OK)
+            rc = plot_send_doubles(j, buf, 2 * pts);
+    } else if (rc == GS_OK) {
+        /* the overlays, each named in the key (SET.NAME, quoted for gnuplot) */
+        static const char *const colour[PLOT_OVERLAYS_MAX] = {"#1f4e99", "#b2182b", "#1b7837", "#762a83",
+                                                              "#e08214", "#35978f", "#8c510a", "#000000"};
+        char cmd[4096];
+        size_t u = (size_t)snprintf(cmd, sizeof cmd, "set key top right opaque box\nplot ");
+        for (int i = 0; i < nsp && rc == GS_OK; i++) {
+            char name[80], q[200];
+            snprintf(name, sizeof name, "%.31s.%.31s", ms[i]->set, ms[i]->signal);
+            rc = plot_quote(j, q, sizeof q, name);
+            if (rc == GS_OK && u < sizeof cmd)
+                u += (size_t)snprintf(cmd + u, sizeof cmd - u, "%s'-' binary record=(%zu) format='%%float64%%float64' "
+                                      "using 1:2 with lines lw 1.2 lc rgb '%s' title %s", i ? ", " : "",
+                                      npts[i] ? npts[i] : 1, colour[i], q);
+        }
+        if (rc == GS_OK)
+            rc = plot_gp(j, "%s\n", cmd);
+        for (int i = 0; i < nsp && rc == GS_OK; i++) {
+            double none[2] = {sp->freq[k0], NAN};
+            rc = npts[i] ? plot_send_doubles(j, bufs[i], 2 * npts[i]) : plot_send_doubles(j, none, 2);
+        }
+    }
+    for (int i = 0; i < nsp; i++)
+        free(bufs[i]);
+    return rc;
+}
+
+/* A spectrum-like view, or with plot's signals=A,B the same view of each
+ * of those signals overlaid (computed as the view was, not kept). */
+int plot_spectral_kind(plot_job *j, spectral_kind k, const char *what, const char *xname, const char *xunit)
+{
+    const analysis_views *v = &j->ctx->session->views;
+    spectral_view w;
+    if (view_spectral(v, k, &w) != GS_OK)
+        return plot_fail(j, "plot %s: nothing to plot yet (%s first)", j->kind, w.name);
+    if (!j->rq->signals.given) {
+        j->set = NULL;
+        if (plot_open(j) != GS_OK)
+            return GS_ERR;
+        return plot_spectrum_like(j, w.m, w.sp, what, xname, xunit, k);
+    }
+    spectrum sp[PLOT_OVERLAYS_MAX];
+    view_meta m[PLOT_OVERLAYS_MAX];
+    const spectrum *sps[PLOT_OVERLAYS_MAX];
+    const view_meta *mps[PLOT_OVERLAYS_MAX];
+    int n = 0, rc = GS_OK;
+    char list[512];
+    str_copy(list, j->rq->signals.v, sizeof list);
+    for (char *save, *tok = strtok_r(list, ",", &save); tok && rc == GS_OK; tok = strtok_r(NULL, ",", &save)) {
+        if (n == PLOT_OVERLAYS_MAX) {
+            rc = plot_fail(j, "plot %s: at most %d signals in one picture", j->kind, PLOT_OVERLAYS_MAX);
+            break;
+        }
+        if (spectral_overlay(j->ctx, k, tok, &sp[n], &m[n]) != GS_OK) {
+            rc = plot_fail(j, "plot %s: %s", j->kind, j->ctx->err.msg);
+            break;
+        }
+        sps[n] = &sp[n];
+        mps[n] = &m[n];
+        n++;
+    }
+    if (rc == GS_OK && n == 0)
+        rc = plot_fail(j, "plot %s: signals= names none", j->kind);
+    for (int i = 1; rc == GS_OK && i < n; i++)
+        if (strcmp(m[i].unit, m[0].unit) || m[i].per_sample != m[0].per_sample)
+            rc = plot_fail(j, "plot %s: '%s.%s' is in %s and '%s.%s' in %s: one picture holds one unit", j->kind,
+                           m[0].set, m[0].signal, m[0].per_sample ? "cycles/sample" : m[0].unit[0] ? m[0].unit : "no unit",
+                           m[i].set, m[i].signal, m[i].per_sample ? "cycles/sample" : m[i].unit[0] ? m[i].unit : "no unit");
+    if (rc == GS_OK) {
+        /* named after the one set they come from, or after all of them */
+        j->set = NULL;
+        size_t u = 0;
+        for (int i = 0; i < n && u + 1 < sizeof j->name_base; i++) {
+            int seen = 0;
+            for (int q = 0; q < i; q++)
+                seen |= !strcmp(m[q].set, m[i].set);
+            if (!seen)
+                u += (size_t)snprintf(j->name_base + u, sizeof j->name_base - u, "%s%s", u ? "+" : "", m[i].set);
+        }
+        j->m = &m[0];
+        rc = plot_open(j);
+    }
     if (rc == GS_OK)
-        rc = plot_send_doubles(j, buf, 2 * pts);
-    free(buf);
+        rc = plot_spectra(j, n, mps, sps, what, xname, xunit, k);
+    for (int i = 0; i < n; i++)
+        spectrum_free(&sp[i]);
     return rc;
 }
 
@@ -395,19 +539,12 @@ int plot_kind_waterfall(plot_job *j)
 
 int plot_kind_spectrum(plot_job *j)
 {
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->spec, "spectrum", "frequency", freq_unit(j->m), SPECTRAL_SPECTRUM);
+    return plot_spectral_kind(j, SPECTRAL_SPECTRUM, "spectrum", "frequency", freq_unit(j->m));
 }
 
 int plot_kind_orderspectrum(plot_job *j)
 {
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
-    const analysis_views *v = &j->ctx->session->views;
-    return plot_spectrum_like(j, j->m, &v->orderspec, "order spectrum", "order", "order",
-                              SPECTRAL_ORDERSPECTRUM);
+    return plot_spectral_kind(j, SPECTRAL_ORDERSPECTRUM, "order spectrum", "order", "order");
 }
 
 int plot_kind_stft(plot_job *j)

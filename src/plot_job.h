@@ -37,6 +37,7 @@ typedef struct plot_job {
     const plot_request *rq;
     const view_meta *m;         /* the view plotted, or NULL */
     const gs_sigset *set;       /* the one set the picture shows (names the file), or NULL */
+    char name_base[96];         /* else what names the file (overlays: "a+b"), or "" */
     quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
     int opened;                 /* plot_open started gnuplot: plot_end finishes */
     char path[1024];            /* the target */
@@ -76,6 +77,13 @@ void plot_hmargins(plot_job *j, double l, double r);
  * spectral_kind, 0: never); `what` names it in the title. */
 int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
                        const char *xname, const char *xunit, int peaks_kind);
+
+/* Several spectra of one kind in one picture, with a key (overlays). */
+#define PLOT_OVERLAYS_MAX 8
+int plot_spectra(plot_job *j, int n, const view_meta *const *m, const spectrum *const *sp, const char *what,
+                 const char *xname, const char *xunit, int peaks_kind);
+/* A spectrum-like view kind, or its overlays of plot's signals=A,B. */
+int plot_spectral_kind(plot_job *j, spectral_kind k, const char *what, const char *xname, const char *xunit);
 
 /* Data to picture pixels in a framed job. */
 double plot_px(const plot_job *j, double x);

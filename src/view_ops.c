@@ -97,23 +97,33 @@ static size_t even_round(double v)
 
 /* ---- spectrum and peaks ---------------------------------------------------- */
 
-int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_result *r, gs_err *e)
+int view_spectrum_make(const gs_session *s, const spectrum_request *rq, spectrum *out, view_meta *m,
+                       spectrum_result *r, gs_err *e)
 {
     analysis_setup o;
     if (analysis_open(s, "spectrum", &rq->a, 0, params_num(&s->params, P_OVERLAP), &o, e) != GS_OK ||
         analysis_span("spectrum", &rq->a, &o, e) != GS_OK)
         return GS_ERR;
-    spectrum sp;
     gs_err ae;
-    if (spectrum_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, &o.so, &sp, &ae) != GS_OK)
+    if (spectrum_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, &o.so, out, &ae) != GS_OK)
         return gs_fail(e, "spectrum: %s", ae.msg);
+    meta_fill(s, m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, m);
+    result_fill(&r->a, &o);
+    r->strongest = strongest_bin(out);
+    return GS_OK;
+}
+
+int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_result *r, gs_err *e)
+{
+    spectrum sp;
+    view_meta m;
+    if (view_spectrum_make(s, rq, &sp, &m, r, e) != GS_OK)
+        return GS_ERR;
     spectrum_free(&s->views.spec);
     s->views.spec = sp;
+    s->views.spec_m = m;
     views_spectral_made(&s->views, SPECTRAL_SPECTRUM);
-    meta_fill(s, &s->views.spec_m, &o, rq->a.command);
-    view_speed_over(&o.sv, &o.span, &s->views.spec_m);
-    result_fill(&r->a, &o);
-    r->strongest = strongest_bin(&sp);
     return GS_OK;
 }
 
@@ -350,7 +360,7 @@ int view_rpmmap_compute(gs_session *s, const rpmmap_request *rq, rpmmap_result *
 
 /* The angle-domain signal of ordermap and orderspectrum, and the frame
  * length of res= in the setup's nfft. */
-static int order_open(gs_session *s, const char *cmd, const order_request *rq, double res_default,
+static int order_open(const gs_session *s, const char *cmd, const order_request *rq, double res_default,
                       double overlap_default, analysis_setup *o, order_signal *os, order_result *r,
                       gs_err *e)
 {
@@ -417,26 +427,36 @@ int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *
     return GS_OK;
 }
 
-int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e)
+int view_orderspectrum_make(const gs_session *s, const order_request *rq, spectrum *out, view_meta *m,
+                            order_result *r, gs_err *e)
 {
     analysis_setup o;
     order_signal os;
     if (order_open(s, "orderspectrum", rq, ORDERSPECTRUM_RES_DEFAULT, params_num(&s->params, P_OVERLAP), &o,
                    &os, r, e) != GS_OK)
         return GS_ERR;
-    spectrum sp;
     gs_err ae;
-    int rc = spectrum_compute(os.x, os.n, os.spr, &o.so, &sp, &ae);
-    while (rc == GS_OK && sp.nbins > 3 && sp.freq[sp.nbins - 1] > r->orders * (1 + 1e-9))
-        sp.nbins--;     /* above orders= lies the decimation filter's transition */
+    int rc = spectrum_compute(os.x, os.n, os.spr, &o.so, out, &ae);
+    while (rc == GS_OK && out->nbins > 3 && out->freq[out->nbins - 1] > r->orders * (1 + 1e-9))
+        out->nbins--;   /* above orders= lies the decimation filter's transition */
     order_signal_free(&os);
     if (rc != GS_OK)
         return gs_fail(e, "orderspectrum: %s", ae.msg);
+    meta_fill(s, m, &o, rq->a.command);
+    view_speed_over(&o.sv, &o.span, m);
+    r->strongest = strongest_bin(out);
+    return GS_OK;
+}
+
+int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e)
+{
+    spectrum sp;
+    view_meta m;
+    if (view_orderspectrum_make(s, rq, &sp, &m, r, e) != GS_OK)
+        return GS_ERR;
     spectrum_free(&s->views.orderspec);
     s->views.orderspec = sp;
+    s->views.orderspec_m = m;
     views_spectral_made(&s->views, SPECTRAL_ORDERSPECTRUM);
-    meta_fill(s, &s->views.orderspec_m, &o, rq->a.command);
-    view_speed_over(&o.sv, &o.span, &s->views.orderspec_m);
-    r->strongest = strongest_bin(&sp);
     return GS_OK;
 }

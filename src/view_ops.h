@@ -95,6 +95,9 @@ typedef struct spectrum_result {
     size_t strongest;           /* the bin of the largest value above DC */
 } spectrum_result;
 int view_spectrum_compute(gs_session *s, const spectrum_request *rq, spectrum_result *r, gs_err *e);
+/* The same spectrum, returned and not kept (overlays of several signals). */
+int view_spectrum_make(const gs_session *s, const spectrum_request *rq, spectrum *out, view_meta *m,
+                       spectrum_result *r, gs_err *e);
 
 typedef struct peaks_request {
     opt_int n;                  /* how many, strongest first */
@@ -161,5 +164,7 @@ typedef struct order_result {
 } order_result;
 int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
 int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
+int view_orderspectrum_make(const gs_session *s, const order_request *rq, spectrum *out, view_meta *m,
+                            order_result *r, gs_err *e);
 
 #endif

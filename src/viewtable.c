@@ -14,9 +14,9 @@ static const view_meta *orderspectrum_meta(const analysis_views *v) { return &v-
 /* Plot lists its kinds in this order; export lists the model's data first. */
 const view_kind view_kinds[] = {
     {"time", NULL, NULL, NULL, NULL, plot_kind_time, Q_TIME, "signals",
-     "signals against time, stacked (the run's, or imported ones)"},
+     "signals against time, stacked (of any sets: signals=SET.NAME,...)"},
     {"spectrum", spectrum_meta, &cmd_spectrum, export_spectrum, export_file_options, plot_kind_spectrum,
-     Q_FREQ, NULL, "the last spectrum, its labelled peaks marked"},
+     Q_FREQ, "signals", "the last spectrum, its labelled peaks marked, or several signals' overlaid"},
     {"peaks", peaks_meta, &cmd_peaks, export_peaks, export_file_options, NULL, Q_NONE, NULL,
      "the peaks of the last spectrum with their labels"},
     {"stft", stft_meta, &cmd_stft, export_stft, export_file_options, plot_kind_stft, Q_TIME, NULL,
@@ -28,7 +28,8 @@ const view_kind view_kinds[] = {
     {"ordermap", ordermap_meta, &cmd_ordermap, export_ordermap, export_file_options, plot_kind_ordermap,
      Q_SPEED, NULL, "the last order map, speed x order"},
     {"orderspectrum", orderspectrum_meta, &cmd_orderspectrum, export_orderspectrum, export_file_options,
-     plot_kind_orderspectrum, Q_NONE, NULL, "the last order spectrum, against orders of the pinion shaft"},
+     plot_kind_orderspectrum, Q_NONE, "signals", "the last order spectrum, against orders of the pinion shaft, or several "
+     "signals' overlaid"},
     {"stiffness", NULL, NULL, export_stiffness, export_stiffness_options, plot_kind_stiffness, Q_NONE, "ecc",
      "the mesh stiffness of both stages over one pinion revolution, per eccentricity (the paper's Fig. 19)"},
     {"signals", NULL, NULL, export_signals, export_signals_options, NULL, Q_NONE, NULL,

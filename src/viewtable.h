@@ -25,9 +25,27 @@ typedef struct view_kind {
     const opt_def *export_opts;         /* the options after `export NAME` */
     int (*plot)(plot_job *j);           /* NULL: not plotted */
     quantity_kind plot_range;           /* what plot's from= to= are in (Q_NONE: not taken) */
-    const char *plot_option;            /* the one plot option only this kind takes, or NULL */
+    const char *plot_option;            /* plot options only some kinds take, space separated, or NULL */
     const char *summary;                /* what it is, for help plot KIND and help export KIND */
 } view_kind;
+
+/* Does the kind list option `name` among its own plot options? */
+static inline int view_kind_lists(const view_kind *k, const char *name)
+{
+    size_t n = strlen(name);
+    for (const char *p = k->plot_option; p && *p;) {
+        const char *end = strchr(p, ' ');
+        size_t len = end ? (size_t)(end - p) : strlen(p);
+        if (len == n && !strncmp(p, name, n))
+            return 1;
+        p = end ? end + 1 : p + len;
+    }
+    return 0;
+}
+
+/* Does plot option `name` apply to kind k?  One that some kind lists
+ * applies only to the kinds that list it; any other to every kind. */
+static inline int view_kind_takes(const view_kind *k, const char *name);
 
 /* Plot lists its kinds in the table's order; export lists the model's data
  * first.  Ends with a NULL name. */
@@ -66,6 +84,14 @@ static inline const view_kind *view_at(int i)
         if (k->meta && i-- == 0)
             return k;
     return NULL;
+}
+
+static inline int view_kind_takes(const view_kind *k, const char *name)
+{
+    int owned = 0;
+    for (const view_kind *o = view_kinds; o->name; o++)
+        owned |= view_kind_lists(o, name);
+    return !owned || view_kind_lists(k, name);
 }
 
 /* "a, b, c" or "a, b or c": the names of the kinds `at` lists. */
