@@ -1431,7 +1431,7 @@ size_t peaks_find(const spectrum *s, double min_value, spectral_peak *out, size_
             double den = a - 2 * b + c;
             if (den < 0) {
                 double d = 0.5 * (a - c) / den;
-                p->freq = ((double)k + d) * s->df;
+                p->freq = s->freq[k] + d * s->df;
                 p->value = exp((b - 0.25 * (a - c) * d) / f);
             }
         }

@@ -205,8 +205,9 @@ int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, 
     while (k1 > k0 && full->freq[k1 - 1] > hi)
         k1--;
     if (k1 < k0 + 3)
-        return gs_fail(e, "peaks: f0= .. f1= must hold at least 3 bins of the %s (%.6g .. %.6g %s, bins %.6g "
-                       "apart)", w.name, full->freq[0], full->freq[full->nbins - 1], w.axis_unit, full->df);
+        return gs_fail(e, "peaks: f0= .. f1= must hold at least 3 bins of the %s (%.6g .. %.6g %s, bins %.6g %s "
+                       "apart)", w.name, full->freq[0], full->freq[full->nbins - 1], w.axis_unit, full->df,
+                       w.axis_unit);
     spectrum band = *full;
     band.freq = full->freq + k0;
     band.value = full->value + k0;
