@@ -16,7 +16,7 @@ static const param_def table[P_COUNT] = {
 
 static const char *const groups[] = {
     "geometry", "inertia", "support", "mesh", "fault", "operation", "run",
-    "analysis", "output", NULL,
+    "analysis", "output", "bearing", NULL,
 };
 
 const param_def *param_def_of(param_id id)
