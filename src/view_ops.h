@@ -147,4 +147,70 @@ typedef struct order_result {
 int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
 int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
 
+/* ---- machines, tacho, TSA, indicators (view_diag.c) ---------------------- */
+
+/* The bearing of the session's parameters (group bearing): the factors
+ * bpfi.. as set, or, where they are all 0 and nballs is given, from the
+ * geometry (bearing.h); none when both are 0.  Tooth counts (teeth, NULL
+ * or "": none) give the gears: "z1,z2,z3,z4" or "z1,z2" (one stage). */
+int machine_from_params(const gs_params *p, const char *teeth, machine *out, gs_err *e);
+
+typedef struct tacho_request {
+    opt_text signal;            /* the pulse train (required) */
+    opt_int ppr;                /* pulses per revolution (1) */
+    opt_text level, hyst;       /* numbers in the signal's unit (default: tacho.h's) */
+    opt_text as;                /* the speed signal's name (default rpm) */
+    const char *command;
+} tacho_request;
+typedef struct tacho_op_result {
+    size_t pulses;
+    double rpm_min, rpm_max, level, hyst;
+    char set[SIGSET_NAME_MAX], name[SIGSET_NAME_MAX];
+} tacho_op_result;
+/* The rpm signal into the pulse train's set, which takes it as its speed. */
+int view_tacho_compute(gs_session *s, const tacho_request *rq, tacho_op_result *r, gs_err *e);
+
+/* What a TSA is taken on, shared by tsa and indicators. */
+typedef struct tsa_opts {
+    opt_int revs;               /* revolutions averaged (0/none: all) */
+    opt_int shaft;              /* 1..3: the shaft of a gear train (1) */
+    opt_int teeth;              /* the mesh order (default: the machine's gear on the shaft) */
+    opt_num spr;                /* samples per revolution of that shaft (a record without fs) */
+    opt_num rpm;                /* its constant speed, rad/s */
+} tsa_opts;
+
+typedef struct tsa_request {
+    opt_text signal;
+    tsa_opts t;
+    const char *command;
+} tsa_request;
+typedef struct tsa_op_result {
+    size_t npr, revs, revs_avail;
+    double spr_max;
+    int mesh_order;             /* 0: none known, only the TSA was made */
+    char speed[160];            /* where the speed came from */
+    char set[SIGSET_NAME_MAX];
+    char names[4][SIGSET_NAME_MAX];     /* _tsa _reg _res _dif ("" when not made) */
+} tsa_op_result;
+int view_tsa_compute(gs_session *s, const tsa_request *rq, tsa_op_result *r, gs_err *e);
+
+#define INDICATOR_SIGNALS_MAX 16
+#define INDICATOR_ROWS 13
+extern const char *const indicator_names[INDICATOR_ROWS];   /* rms peak crest ... ser */
+
+typedef struct indicators_request {
+    opt_text signal;            /* LIST, comma separated */
+    tsa_opts t;
+    opt_text file;              /* also write the table as CSV */
+    const char *command;
+} indicators_request;
+typedef struct indicators_table {
+    int ncols;
+    char name[INDICATOR_SIGNALS_MAX][2 * SIGSET_NAME_MAX];
+    double v[INDICATOR_SIGNALS_MAX][INDICATOR_ROWS];    /* NAN: not computed (see note) */
+    char note[INDICATOR_SIGNALS_MAX][256];
+} indicators_table;
+int view_indicators_compute(const gs_session *s, const indicators_request *rq, indicators_table *out,
+                            gs_err *e);
+
 #endif
