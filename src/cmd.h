@@ -144,5 +144,7 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
     cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
+/* measured-record diagnosis (cmd_diag.c) */
+extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
 
 #endif

@@ -6,6 +6,7 @@
 #include "view_ops.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -336,12 +337,12 @@ int view_indicators_compute(const gs_session *s, const indicators_request *rq, i
                      "one revolution at %zu points, mesh order %d", out->name[i], npr, Z);
         } else {
             if (tsa_of("indicators", v, &rq->t, &t, &Z, what, sizeof what, &ge) != GS_OK) {
-                snprintf(out->note[i], sizeof out->note[i], "%s: no gear metrics: %s", out->name[i], ge.msg);
+                snprintf(out->note[i], sizeof out->note[i], "%s: no gear metrics: %.160s", out->name[i], ge.msg);
                 continue;
             }
             tsa = t.tsa, npr = t.npr;
             snprintf(out->note[i], sizeof out->note[i], "%s: gear metrics from a tsa of %zu revolutions at %zu "
-                     "points per revolution (%s), mesh order %d", out->name[i], t.revs, npr, what, Z);
+                     "points per revolution (%.100s), mesh order %d", out->name[i], t.revs, npr, what, Z);
         }
         gear_indicators g;
         if (gear_indicators_compute(tsa, npr, Z, &g, &ge) != GS_OK) {
