@@ -31,7 +31,7 @@ int machine_from_params(const gs_params *p, const char *teeth, machine *out, gs_
         bearing_factors b;
         gs_err be;
         if (bearing_factors_compute(nballs, params_num(p, P_DBALL), params_num(p, P_DPITCH),
-                                    params_num(p, P_CONTACT_ANGLE), &b, &be) != GS_OK)
+                                    params_num(p, P_BALL_CONTACT), &b, &be) != GS_OK)
             return gs_fail(e, "the bearing parameters: %s", be.msg);
         m.has_bearing = 1;
         m.bpfi = b.bpfi, m.bpfo = b.bpfo, m.bsf = b.bsf, m.ftf = b.ftf;
