@@ -2,6 +2,7 @@
  * (read by the session layer, import.c). */
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
+#include "view_ops.h"
 
 #include <stdio.h>
 
@@ -11,6 +12,7 @@ typedef struct import_options {
     opt_text columns;
     opt_num rpm;
     opt_text unit, prefix;
+    machine_request mach;       /* the record's machine (view_diag.c) */
 } import_options;
 
 static const opt_def import_option_table[] = {
@@ -21,6 +23,16 @@ static const opt_def import_option_table[] = {
     OPT_QUANTITY_(import_options, rpm, "rpm", Q_SPEED, "rpm", NULL, "none", "a constant speed (labels peaks)"),
     OPT_TEXT_(import_options, unit, "unit", NULL, "the file's, else none", "the columns' unit"),
     OPT_TEXT_(import_options, prefix, "prefix", NULL, "none", "put before every name"),
+    /* the machine its peaks are labelled from: a bearing, gears, both or none */
+    OPT_PARAM_(import_options, mach.bpfi, "bpfi", P_BPFI, NULL, "the bpfi parameter", NULL),
+    OPT_PARAM_(import_options, mach.bpfo, "bpfo", P_BPFO, NULL, "the bpfo parameter", NULL),
+    OPT_PARAM_(import_options, mach.bsf, "bsf", P_BSF, NULL, "the bsf parameter", NULL),
+    OPT_PARAM_(import_options, mach.ftf, "ftf", P_FTF, NULL, "the ftf parameter", NULL),
+    OPT_PARAM_(import_options, mach.nballs, "nballs", P_NBALLS, NULL, "the nballs parameter", NULL),
+    OPT_PARAM_(import_options, mach.dball, "dball", P_DBALL, NULL, "the dball parameter", NULL),
+    OPT_PARAM_(import_options, mach.dpitch, "dpitch", P_DPITCH, NULL, "the dpitch parameter", NULL),
+    OPT_PARAM_(import_options, mach.ball_contact, "ball_contact", P_BALL_CONTACT, NULL, "the ball_contact parameter", NULL),
+    OPT_TEXT_(import_options, mach.teeth, "teeth", NULL, "none", "the gears' teeth z1,z2,z3,z4"),
     OPT_END,
 };
 
@@ -42,9 +54,13 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         if (!(rq.rpm > 0))
             return cmd_fail(ctx, "import: rpm must be positive, got %g rpm", rq.rpm);
     }
+    machine mach;
+    if (machine_for_import(&ctx->session->params, &o.mach, &mach, &ctx->err) != GS_OK)
+        return GS_ERR;
     import_result r;
     if (session_import(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
+    session_set_find(ctx->session, r.set)->mach = mach;
     if (r.fs > 0)
         fprintf(ctx->out, "import: %zu signal%s (%s) of %zu samples at %.9g Hz (%.6g s) from %s\n", r.ncols,
                 r.ncols == 1 ? "" : "s", r.names, r.n, r.fs, (double)r.n / r.fs, rq.file);

@@ -28,6 +28,9 @@ int machine_from_params(const gs_params *p, const char *teeth, machine *out, gs_
         m.has_bearing = 1;
         m.bpfi = f[0], m.bpfo = f[1], m.bsf = f[2], m.ftf = f[3];
     } else if (nballs > 0) {
+        if (!(params_num(p, P_DBALL) < params_num(p, P_DPITCH)))
+            return gs_fail(e, "dball must be above 0 and below dpitch, got %g mm and %g mm",
+                           params_num(p, P_DBALL) * 1e3, params_num(p, P_DPITCH) * 1e3);
         bearing_factors b;
         gs_err be;
         if (bearing_factors_compute(nballs, params_num(p, P_DBALL), params_num(p, P_DPITCH),
@@ -37,29 +40,43 @@ int machine_from_params(const gs_params *p, const char *teeth, machine *out, gs_
         m.bpfi = b.bpfi, m.bpfo = b.bpfo, m.bsf = b.bsf, m.ftf = b.ftf;
     }
     if (teeth && teeth[0]) {
+        /* two stages, as the model's train: a one-stage machine would label
+         * a second mesh it does not have */
         int z[4] = {0}, k = 0;
         const char *c = teeth;
-        while (k < 4) {
-            char *end;
+        char *end = NULL;
+        for (; k < 4; k++) {
             long v = strtol(c, &end, 10);
             if (end == c || v < 1 || v > 10000 || (*end && *end != ','))
-                return gs_fail(e, "teeth takes z1,z2 or z1,z2,z3,z4 (whole numbers from 1 to 10000), got '%s'",
-                               teeth);
-            z[k++] = (int)v;
-            if (!*end)
                 break;
+            z[k] = (int)v;
+            if (!*end) {
+                k++;
+                break;
+            }
             c = end + 1;
         }
-        if ((k != 2 && k != 4) || (k == 4 && *c && strchr(c, ',')))
-            return gs_fail(e, "teeth takes z1,z2 or z1,z2,z3,z4 (whole numbers from 1 to 10000), got '%s'",
-                           teeth);
-        /* one stage: the second is the same, so fr3 = fr2 ... never named */
-        if (k == 2)
-            z[2] = z[0], z[3] = z[1];
+        if (k != 4 || !end || *end)
+            return gs_fail(e, "teeth takes z1,z2,z3,z4 (whole numbers from 1 to 10000), got '%s'", teeth);
         m.has_gears = 1;
         memcpy(m.z, z, sizeof z);
     }
     *out = m;
+    return GS_OK;
+}
+
+int machine_for_import(const gs_params *p, const machine_request *rq, machine *out, gs_err *e)
+{
+    gs_params q = *p;
+    const opt_num *given[] = {&rq->bpfi, &rq->bpfo, &rq->bsf, &rq->ftf, &rq->nballs, &rq->dball, &rq->dpitch,
+                              &rq->ball_contact};
+    const param_id ids[] = {P_BPFI, P_BPFO, P_BSF, P_FTF, P_NBALLS, P_DBALL, P_DPITCH, P_BALL_CONTACT};
+    for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
+        if (given[i]->given)
+            q.v[ids[i]].num = given[i]->v;
+    gs_err me;
+    if (machine_from_params(&q, rq->teeth.given ? rq->teeth.v : NULL, out, &me) != GS_OK)
+        return gs_fail(e, "import: %s", me.msg);
     return GS_OK;
 }
 

@@ -153,8 +153,16 @@ int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_res
 /* The bearing of the session's parameters (group bearing): the factors
  * bpfi.. as set, or, where they are all 0 and nballs is given, from the
  * geometry (bearing.h); none when both are 0.  Tooth counts (teeth, NULL
- * or "": none) give the gears: "z1,z2,z3,z4" or "z1,z2" (one stage). */
+ * or "": none) give the gears: "z1,z2,z3,z4". */
 int machine_from_params(const gs_params *p, const char *teeth, machine *out, gs_err *e);
+
+/* import's machine options: each given one replaces its parameter (group
+ * bearing) for this import only; teeth=z1,z2,z3,z4 gives the gears. */
+typedef struct machine_request {
+    opt_num bpfi, bpfo, bsf, ftf, nballs, dball, dpitch, ball_contact;
+    opt_text teeth;
+} machine_request;
+int machine_for_import(const gs_params *p, const machine_request *rq, machine *out, gs_err *e);
 
 typedef struct tacho_request {
     opt_text signal;            /* the pulse train (required) */
