@@ -146,5 +146,7 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
 /* measured-record diagnosis (cmd_diag.c) */
 extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
+int export_indicators(gs_ctx *ctx, int argc, lex_word *argv);
+extern const opt_def indicators_options[];   /* indicators' and export indicators' */
 
 #endif

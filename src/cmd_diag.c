@@ -123,7 +123,7 @@ const command_def cmd_tsa = {
 
 /* ---- indicators --------------------------------------------------------------- */
 
-static const opt_def indicators_options[] = {
+const opt_def indicators_options[] = {
     OPT_TEXT_(indicators_request, signal, "signal", NULL, NULL, "the signals, a comma-separated LIST (required)"),
     TSA_OPTS(indicators_request),
     OPT_TEXT_(indicators_request, file, "file", NULL, "none", "also write the table as CSV"),
@@ -156,6 +156,21 @@ static void write_table(FILE *f, const indicators_table *t, const char *sep, int
     }
 }
 
+/* The table as CSV, after the provenance lines and a note per signal. */
+static int write_csv(gs_ctx *ctx, const indicators_table *t, const char *command, const char *path)
+{
+    csv_doc d;
+    gs_err e;
+    if (csv_begin(&d, ctx->session, &ctx->session->params, command, NULL, 0, &e) != GS_OK)
+        return cmd_fail(ctx, "indicators: %s", e.msg);
+    for (int i = 0; i < t->ncols; i++)
+        fprintf(d.f, "# note: %s\n", t->note[i]);
+    write_table(d.f, t, ",", 0);
+    if (csv_commit(&d, path, params_int(&ctx->session->params, P_OVERWRITE), &e) != GS_OK)
+        return cmd_fail(ctx, "indicators: %s", e.msg);
+    return GS_OK;
+}
+
 static int do_indicators(gs_ctx *ctx, int argc, lex_word *argv)
 {
     indicators_request rq;
@@ -166,23 +181,35 @@ static int do_indicators(gs_ctx *ctx, int argc, lex_word *argv)
     indicators_table t;
     if (view_indicators_compute(ctx->session, &rq, &t, &ctx->err) != GS_OK)
         return GS_ERR;
-    if (rq.file.given) {
-        csv_doc d;
-        gs_err e;
-        if (csv_begin(&d, ctx->session, &ctx->session->params, line, NULL, 0, &e) != GS_OK)
-            return cmd_fail(ctx, "indicators: %s", e.msg);
-        for (int i = 0; i < t.ncols; i++)
-            fprintf(d.f, "# note: %s\n", t.note[i]);
-        write_table(d.f, &t, ",", 0);
-        if (csv_commit(&d, rq.file.v, params_int(&ctx->session->params, P_OVERWRITE), &e) != GS_OK)
-            return cmd_fail(ctx, "indicators: %s", e.msg);
-    }
+    if (rq.file.given && write_csv(ctx, &t, line, rq.file.v) != GS_OK)
+        return GS_ERR;
     write_table(ctx->out, &t, "  ", 1);
     fprintf(ctx->out, "note: kurtosis is not the excess (a normal signal reads 3)\n");
     for (int i = 0; i < t.ncols; i++)
         fprintf(ctx->out, "note: %s\n", t.note[i]);
     if (rq.file.given)
         fprintf(ctx->out, "indicators: wrote %s\n", rq.file.v);
+    return GS_OK;
+}
+
+/* export indicators: the same table computed from the same options, file=
+ * required (the indicators are not kept between commands: they are cheap
+ * to make again, and then always of the signals as they are now) */
+int export_indicators(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    indicators_request rq = {0};
+    if (export_parse(ctx, "indicators", indicators_options, argc, argv, &rq, &rq.file) != GS_OK)
+        return GS_ERR;
+    char line[512];
+    csv_command_line(line, sizeof line, "export indicators", argc, argv);
+    rq.command = line;
+    indicators_table t;
+    if (view_indicators_compute(ctx->session, &rq, &t, &ctx->err) != GS_OK)
+        return GS_ERR;
+    if (write_csv(ctx, &t, line, rq.file.v) != GS_OK)
+        return GS_ERR;
+    fprintf(ctx->out, "export: %d signal%s x %d indicators to %s\n", t.ncols, t.ncols == 1 ? "" : "s",
+            INDICATOR_ROWS, rq.file.v);
     return GS_OK;
 }
 

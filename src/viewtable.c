@@ -35,5 +35,7 @@ const view_kind view_kinds[] = {
      "the last run's signals over a span"},
     {"campbell", NULL, NULL, export_campbell, export_campbell_options, plot_kind_campbell, Q_NONE, "rpm",
      "the Campbell table: the damped modes beside the excitation lines against the pinion speed"},
+    {"indicators", NULL, NULL, export_indicators, indicators_options, NULL, Q_NONE, NULL,
+     "condition indicators of signals side by side, as the indicators command prints them"},
     {NULL, NULL, NULL, NULL, NULL, NULL, Q_NONE, NULL, NULL},
 };
