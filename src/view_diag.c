@@ -348,7 +348,16 @@ int view_indicators_compute(const gs_session *s, const indicators_request *rq, i
         const double *tsa;
         size_t npr;
         char what[160];
-        if (v->domain == DOM_ANGLE && v->fs == (double)v->n) {
+        const sig_column *col = v->set ? sigset_find_const(v->set, v->name) : NULL;
+        int is_tsa = col && !strncmp(col->source, "tsa of ", 7);
+        if (v->domain == DOM_ANGLE && !is_tsa) {
+            /* a regular, residual or difference signal: its moments are the
+             * rows above; the gear metrics are of the whole average */
+            snprintf(out->note[i], sizeof out->note[i], "%s: no gear metrics: it is not a tsa (they are "
+                     "computed on the tsa itself)", out->name[i]);
+            continue;
+        }
+        if (is_tsa && v->fs == (double)v->n) {
             tsa = v->x, npr = v->n;
             snprintf(out->note[i], sizeof out->note[i], "%s: gear metrics of the signal itself, an average of "
                      "one revolution at %zu points, mesh order %d", out->name[i], npr, Z);
