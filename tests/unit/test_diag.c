@@ -1,5 +1,6 @@
 /* test_diag.c - machines and labels, tacho, TSA and condition indicators
  * (src/bearing.c, labels.c, tacho.c, tsa.c, indicators.c):
+ *   - a record's machine from the session's parameters (view_diag.c);
  *   - bearing factors of the SKF 6205 against CWRU's published table;
  *   - labels of synthetic peak lists placed exactly on a machine's lines
  *     (bearing only, gears only -- equal to peaks_label --, both, neither;
@@ -20,6 +21,7 @@
 #include "labels.h"
 #include "tacho.h"
 #include "tsa.h"
+#include "view_ops.h"
 
 #include <complex.h>
 #include <stdlib.h>
@@ -510,8 +512,39 @@ static void test_indicators(void)
     free(x), free(tsa), free(reg), free(res), free(dif), free(env);
 }
 
+/* ---- a record's machine from the parameters (view_diag.c) ---------------- */
+
+static void test_machine(void)
+{
+    gs_params p;
+    params_defaults(&p);
+    machine m;
+    gs_err e = {""};
+    check_int(machine_from_params(&p, NULL, &m, &e), GS_OK, "machine of the default parameters");
+    check_true(!m.has_bearing && !m.has_gears, "the defaults give a record no machine");
+    /* the 6205's geometry in mm: the factors of bearing_factors_compute */
+    char *w[] = {"nballs", "9", "dball", "7.94004mm", "dpitch", "39.0398mm"};
+    check_int(params_apply_words(&p, 6, w, &e), GS_OK, "set the 6205's geometry in mm");
+    check_int(machine_from_params(&p, "32,80,40,60", &m, &e), GS_OK, "machine from the geometry and teeth");
+    bearing_factors b;
+    bearing_factors_compute(9, 7.94004, 39.0398, 0, &b, &e);
+    check_rel(m.bpfi, b.bpfi, 1e-14, "geometry parameters: BPFI");
+    check_rel(m.ftf, b.ftf, 1e-14, "geometry parameters: FTF");
+    check_true(m.has_gears && m.z[0] == 32 && m.z[1] == 80 && m.z[2] == 40 && m.z[3] == 60, "teeth=32,80,40,60");
+    /* a factor given wins over the geometry */
+    char *w2[] = {"bpfi", "5.4152"};
+    check_int(params_apply_words(&p, 2, w2, &e), GS_OK, "set bpfi");
+    check_int(machine_from_params(&p, NULL, &m, &e), GS_OK, "machine from a factor");
+    check_true(m.has_bearing && m.bpfi == 5.4152 && m.bpfo == 0, "a factor set: the factors as given, the geometry unused");
+    check_err(machine_from_params(&p, "32,80", &m, &e), &e,
+              "teeth takes z1,z2,z3,z4 (whole numbers from 1 to 10000), got '32,80'", "one stage refused");
+    check_err(machine_from_params(&p, "32,80,40,0", &m, &e), &e,
+              "teeth takes z1,z2,z3,z4 (whole numbers from 1 to 10000), got '32,80,40,0'", "0 teeth refused");
+}
+
 void test_diag(void)
 {
+    test_machine();
     test_bearing();
     test_labels();
     test_tacho();
