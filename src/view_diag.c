@@ -113,6 +113,8 @@ int view_tacho_compute(gs_session *s, const tacho_request *rq, tacho_op_result *
     const char *as = rq->as.given ? rq->as.v : "rpm";
     if (!sigset_name_ok(as))
         return gs_fail(e, "tacho: as= takes a name (a letter, then letters, digits, '_'), got '%s'", as);
+    if (!strcmp(as, sv.name))
+        return gs_fail(e, "tacho: as=%s would replace the pulse train itself: give another name", as);
     int ppr = rq->ppr.given ? (int)rq->ppr.v : 1;
     tacho_result t;
     gs_err te;
