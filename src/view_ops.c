@@ -372,11 +372,24 @@ static int order_open(const gs_session *s, const char *cmd, const order_request 
     if (o->sv.per_sample)
         return gs_fail(e, "%s: order tracking needs a sampling rate, and '%s' has none", cmd, o->sv.name);
     const double *rpm;
-    if (view_find_speed(s, cmd, &o->sv, rq->rpm.given ? rq->rpm.v : NULL, &rpm, e) != GS_OK)
+    double *steady = NULL;
+    if (!rq->rpm.given && !o->sv.rpm && o->sv.rpm_const > 0) {
+        /* a record of a constant speed (import rpm=): its orders are its
+         * frequencies over the shaft rate, the angle a straight line */
+        steady = malloc(o->sv.n * sizeof *steady);
+        if (!steady)
+            return gs_fail(e, "%s: out of memory", cmd);
+        for (size_t i = 0; i < o->sv.n; i++)
+            steady[i] = o->sv.rpm_const;
+        rpm = steady;
+    } else if (view_find_speed(s, cmd, &o->sv, rq->rpm.given ? rq->rpm.v : NULL, &rpm, e) != GS_OK) {
         return GS_ERR;
+    }
     double res = rq->res.given ? rq->res.v : res_default;
-    if (analysis_span(cmd, &rq->a, o, e) != GS_OK)
+    if (analysis_span(cmd, &rq->a, o, e) != GS_OK) {
+        free(steady);
         return GS_ERR;
+    }
     double hi = 0;
     for (size_t i = o->span.i0; i < o->span.i1; i++)
         hi = fmax(hi, rpm[i]);
@@ -384,7 +397,9 @@ static int order_open(const gs_session *s, const char *cmd, const order_request 
     double orders = rq->orders.given ? rq->orders.v : hi > 0 ? floor(0.5 * o->sv.fs / (hi / 60)) : 0;
     gs_err ae;
     size_t n = o->span.i1 - o->span.i0;
-    if (order_resample(o->sv.x + o->span.i0, rpm + o->span.i0, n, o->sv.fs, orders, os, &ae) != GS_OK)
+    int rc = order_resample(o->sv.x + o->span.i0, rpm + o->span.i0, n, o->sv.fs, orders, os, &ae);
+    free(steady);
+    if (rc != GS_OK)
         return gs_fail(e, "%s: %s", cmd, ae.msg);
     o->so.nfft = even_round(os->spr / res);
     if (o->so.nfft > os->n) {

@@ -123,7 +123,7 @@ int view_find_speed(const gs_session *s, const char *cmd, const signal_view *sv,
 {
     if (!name) {
         if (!sv->rpm)
-            return gs_fail(e, "%s: '%s' has no speed signal (a run's rpm1, or rpm=NAME)", cmd, sv->name);
+            return gs_fail(e, "%s: '%s' has no speed signal (a run's rpm1, a tacho's, or rpm=NAME)", cmd, sv->name);
         *rpm = sv->rpm;
         return GS_OK;
     }

@@ -118,7 +118,7 @@ void test_views(void)
     oq.a.signal = (opt_text){1, "acc"};
     order_result orr;
     check_int(view_ordermap_compute(&s, &oq, &orr, &e), GS_ERR, "ordermap without a speed fails");
-    check_str(e.msg, "ordermap: 'acc' has no speed signal (a run's rpm1, or rpm=NAME)", "its message");
+    check_str(e.msg, "ordermap: 'acc' has no speed signal (a run's rpm1, a tacho's, or rpm=NAME)", "its message");
     check_int(s.views.ordermap_m.valid, 0, "and keeps no order map");
 
     session_free(&s);
