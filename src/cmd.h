@@ -114,6 +114,11 @@ double display_value(double v, spectrum_scale s, int db, double ref);
 const char *freq_unit(const view_meta *m);
 const char *time_unit(const view_meta *m);
 
+/* The spectrum-like view of kind k computed again for another signal, with
+ * the options the view was computed with (its command line), not kept:
+ * plot's overlays (signals=A,B).  Fails with the analysis's own message. */
+int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum *out, view_meta *m);
+
 /* The prompt's history file (GEARSCOPE_HISTORY, else ~/.gearscope_history)
  * into buf; 0 when there is none (history off, or no HOME). */
 int history_file(char *buf, size_t n);
@@ -144,5 +149,9 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
     cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
+/* measured-record diagnosis (cmd_diag.c) */
+extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
+int export_indicators(gs_ctx *ctx, int argc, lex_word *argv);
+extern const opt_def indicators_options[];   /* indicators' and export indicators' */
 
 #endif

@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
 #include "strutil.h"
+#include "view_ops.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -11,6 +12,7 @@ typedef struct import_options {
     opt_text file, as;
     opt_num fs;
     opt_text columns, rpm, unit, sensitivity;
+    machine_request mach;       /* the record's machine (view_diag.c) */
 } import_options;
 
 static const opt_def import_option_table[] = {
@@ -23,6 +25,16 @@ static const opt_def import_option_table[] = {
     OPT_TEXT_(import_options, rpm, "rpm", NULL, "none", "a constant speed, or a scalar's name"),
     OPT_TEXT_(import_options, unit, "unit", NULL, "the file's, else none", "declare, or convert to"),
     OPT_TEXT_(import_options, sensitivity, "sensitivity", NULL, "none", "V per unit: 100mV/g"),
+    /* the machine its peaks are labelled from: a bearing, gears, both or none */
+    OPT_PARAM_(import_options, mach.bpfi, "bpfi", P_BPFI, NULL, "the bpfi parameter", NULL),
+    OPT_PARAM_(import_options, mach.bpfo, "bpfo", P_BPFO, NULL, "the bpfo parameter", NULL),
+    OPT_PARAM_(import_options, mach.bsf, "bsf", P_BSF, NULL, "the bsf parameter", NULL),
+    OPT_PARAM_(import_options, mach.ftf, "ftf", P_FTF, NULL, "the ftf parameter", NULL),
+    OPT_PARAM_(import_options, mach.nballs, "nballs", P_NBALLS, NULL, "the nballs parameter", NULL),
+    OPT_PARAM_(import_options, mach.dball, "dball", P_DBALL, NULL, "the dball parameter", NULL),
+    OPT_PARAM_(import_options, mach.dpitch, "dpitch", P_DPITCH, NULL, "the dpitch parameter", NULL),
+    OPT_PARAM_(import_options, mach.ball_contact, "ball_contact", P_BALL_CONTACT, NULL, "the ball_contact parameter", NULL),
+    OPT_TEXT_(import_options, mach.teeth, "teeth", NULL, "none", "the gears' teeth z1,z2,z3,z4"),
     OPT_END,
 };
 
@@ -58,9 +70,13 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
     rq.opt.unit = o.unit.given ? o.unit.v : NULL;
     rq.opt.sensitivity = o.sensitivity.given ? o.sensitivity.v : NULL;
     rq.opt.as = o.as.given ? o.as.v : NULL;
+    machine mach;
+    if (machine_for_import(&ctx->session->params, &o.mach, &mach, &ctx->err) != GS_OK)
+        return GS_ERR;
     import_result r;
     if (session_import(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
+    session_set_find(ctx->session, r.set)->mach = mach;
     const gs_sigset *set = session_set_find_const(ctx->session, r.set);
     if (!set)
         return cmd_fail(ctx, "import: internal: set '%s' not found after import", r.set);
@@ -108,7 +124,7 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_import = {
     "import", do_import,
-    "import file=PATH [as=NAME] [fs=] [columns=LIST] [rpm=] [unit=] [sensitivity=]",
+    "import file=PATH [as=NAME] [fs=] [columns=LIST] [rpm=] [unit=] [sensitivity=] [bpfi=...] [teeth=]",
     "read a measured record (CSV, MAT, WAV, FLAC, UFF 58) as a signal set",
     "Reads a file into a new signal set, named by as= (default: the file's\n"
     "base name), beside the others; analyses name its signals SET.NAME (or\n"
@@ -124,7 +140,9 @@ const command_def cmd_import = {
     "unit where the file has none and converts where it has one (g, m/s^2,\n"
     "mm/s^2, m/s, mm/s, in/s, m, mm, um, mil, V, mV); sensitivity=100mV/g\n"
     "turns volts into the sensor's unit; rpm= is a constant speed (1797,\n"
-    "30Hz) or a scalar's name (rpm=X105RPM).  A failed import changes\n"
+    "30Hz) or a scalar's name (rpm=X105RPM).  bpfi= bpfo= bsf= ftf= (or\n"
+    "nballs= dball= dpitch= ball_contact=) and teeth= give the record's\n"
+    "machine, which its peaks are labelled from.  A failed import changes\n"
     "nothing.  docs/analysis.md, \"Measured records: formats\", has the rules.",
     COMPLETE_FILE, 0,
     NULL, import_option_table, NULL,

@@ -73,7 +73,7 @@ void import_set_name(const char *path, char *name, size_t size);
 
 /* Apply the options, all or nothing: on GS_ERR the set is as it was read.
  * Sets the set's name, the columns' fs, units and samples, and its speed
- * (SPEED_CONST with speed_source, from rpm=). */
+ * (SPEED_CONST in rpm with speed_source, from rpm=). */
 int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, gs_err *e);
 
 #endif

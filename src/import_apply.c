@@ -76,7 +76,7 @@ static int unit_plan(const sig_column *c, const import_opts *o, double sens, con
     return GS_OK;
 }
 
-static int speed_plan(const gs_sigset *set, const import_info *info, const char *rpm, double *rad_s, char *src,
+static int speed_plan(const gs_sigset *set, const import_info *info, const char *rpm, double *rpm_out, char *src,
                       size_t ssize, gs_err *e)
 {
     (void)set;
@@ -85,13 +85,15 @@ static int speed_plan(const gs_sigset *set, const import_info *info, const char 
             double v = info->scalar[i].v;
             if (!(v > 0) || !isfinite(v))
                 return gs_fail(e, "rpm=%s: the scalar is %g, not a positive speed", rpm, v);
-            *rad_s = v * 2 * M_PI / 60;
+            *rpm_out = v;
             snprintf(src, ssize, "rpm=%.9g (%s)", v, rpm);
             return GS_OK;
         }
     gs_err qe;
-    if (quantity_parse(rpm, Q_SPEED, "rpm", "rpm", rad_s, &qe) == GS_OK) {
-        if (!(*rad_s > 0))
+    double rad_s;
+    if (quantity_parse(rpm, Q_SPEED, "rpm", "rpm", &rad_s, &qe) == GS_OK) {
+        *rpm_out = rad_s * 60 / (2 * M_PI);     /* a set's constant speed is in rpm (sigset.h) */
+        if (!(rad_s > 0))
             return gs_fail(e, "rpm must be a positive speed, got '%s'", rpm);
         snprintf(src, ssize, "rpm=%s", rpm);
         return GS_OK;
@@ -147,9 +149,9 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
     for (size_t k = 0; k < nkeep; k++)
         if (unit_plan(&set->col[keep[k]], o, sens, sens_unit, &factor[k], unit[k], sizeof unit[k], e) != GS_OK)
             return GS_ERR;
-    double rad_s = 0;
+    double rpm = 0;
     char src[128] = "";
-    if (o->rpm && speed_plan(set, info, o->rpm, &rad_s, src, sizeof src, e) != GS_OK)
+    if (o->rpm && speed_plan(set, info, o->rpm, &rpm, src, sizeof src, e) != GS_OK)
         return GS_ERR;
     if (o->fs < 0 || !isfinite(o->fs))
         return gs_fail(e, "fs must be a positive rate, got %g Hz", o->fs);
@@ -181,7 +183,7 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
     str_copy(set->name, name, sizeof set->name);
     if (o->rpm) {
         set->speed = SPEED_CONST;
-        set->rpm_const = rad_s;
+        set->rpm_const = rpm;
         str_copy(set->speed_source, src, sizeof set->speed_source);
     }
     return GS_OK;

@@ -515,7 +515,7 @@ static void apply_checks(void)
     rc = rc == GS_OK ? import_apply(&s, &info, &o, &e) : rc;
     check_int(rc, GS_OK, "IR007_0 rpm=X105RPM unit=g");
     check_true(s.speed == SPEED_CONST, "rpm=X105RPM: a constant speed");
-    check_rel(s.rpm_const, 1797 * 2 * M_PI / 60, 1e-15, "rpm=X105RPM: 1797 rpm in rad/s");
+    check_rel(s.rpm_const, 1797, 0, "rpm=X105RPM: 1797 rpm");
     check_str(s.speed_source, "rpm=1797 (X105RPM)", "rpm=X105RPM: the speed's source");
     check_str(s.name, "IR007_0", "the set named after the file");
     check_str(s.col[0].unit, "g", "unit=g declares the unit MAT-files do not carry");
@@ -526,7 +526,7 @@ static void apply_checks(void)
               "rpm= naming no scalar: refused");
     o = (import_opts){.rpm = "30Hz"};
     rc = import_apply(&s, &info, &o, &e);
-    check_rel(s.rpm_const, 60 * M_PI, 1e-15, "rpm=30Hz: 1800 rpm");
+    check_rel(s.rpm_const, 1800, 1e-15, "rpm=30Hz: 1800 rpm");
     sigset_free(&s);
 }
 
