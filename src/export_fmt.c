@@ -1,6 +1,7 @@
 /* export_fmt.c - the writers of `export signals` (export_fmt.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "export_fmt.h"
+#include "import.h"
 #include "session.h"
 #include "strutil.h"
 
@@ -383,6 +384,7 @@ int export_write(const export_spec *sp, double *fullscale, gs_err *e)
     for (size_t i = 0; i < sp->ncols; i++)
         if (sp->col[i].n == 0)
             return gs_fail(e, "signal '%s' has no samples", sp->col[i].name);
+    import_matio_quiet();
     if (check_target(sp, e) != GS_OK)
         return GS_ERR;
     switch (sp->format) {

@@ -52,6 +52,12 @@ double import_half_ulp(const char *text);
  * at.  0 when dt <= u. */
 double import_grid_rate(double dt, double u);
 
+/* matio logs its errors to stderr unless told otherwise: this sends them
+ * to import_matio_last (the last message) instead; call before any matio
+ * function. */
+void import_matio_quiet(void);
+extern char import_matio_last[256];
+
 /* Append "text" to a comma separated list in buf. */
 void import_list_add(char *buf, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 

@@ -19,26 +19,6 @@
 #include <string.h>
 #include <strings.h>
 
-/* matio reports its errors through a log; keep the last one for our message
- * (it must not reach the terminal: this layer never prints). */
-static char mat_last_log[256];
-
-static void mat_log(int level, char *message)
-{
-    (void)level;
-    snprintf(mat_last_log, sizeof mat_last_log, "%s", message ? message : "");
-}
-
-static void mat_quiet(void)
-{
-    static int done;
-    if (!done) {
-        Mat_LogInitFunc("gearscope", mat_log);
-        done = 1;
-    }
-    mat_last_log[0] = 0;
-}
-
 static int numeric_class(enum matio_classes c)
 {
     return c >= MAT_C_DOUBLE && c <= MAT_C_UINT64;
@@ -149,7 +129,7 @@ static int v5_truncated(const char *path, gs_err *e)
 
 int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err *e)
 {
-    mat_quiet();
+    import_matio_quiet();
     if (v5_truncated(path, e) != GS_OK)
         return GS_ERR;
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
@@ -199,12 +179,12 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
             snprintf(info->note, sizeof info->note, "fs from the variable '%s'", info->scalar[i].name);
         }
     for (size_t i = 0; i < nnames && rc == GS_OK; i++) {
-        mat_last_log[0] = 0;
+        import_matio_last[0] = 0;
         matvar_t *d = Mat_VarRead(mat, names[i]);
         size_t n = d ? count_of(d) : 0;
         if (!d || !d->data || (d->data_size > 0 && d->nbytes < n * (size_t)d->data_size)) {
             rc = gs_fail(e, "'%s' is damaged or truncated: variable '%s' cannot be read%s%s", path, names[i],
-                         mat_last_log[0] ? ": " : "", mat_last_log);
+                         import_matio_last[0] ? ": " : "", import_matio_last);
             Mat_VarFree(d);
             break;
         }

@@ -5,6 +5,7 @@
 #include "import.h"
 
 #include <math.h>
+#include <matio.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,5 +60,26 @@ void import_list_add(char *buf, size_t size, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf + used, size - used, fmt, ap);
     va_end(ap);
+}
+
+
+/* matio reports its errors through a log; keep the last one for our message
+ * (it must not reach the terminal: this layer never prints). */
+char import_matio_last[256];
+
+static void mat_log(int level, char *message)
+{
+    (void)level;
+    snprintf(import_matio_last, sizeof import_matio_last, "%s", message ? message : "");
+}
+
+void import_matio_quiet(void)
+{
+    static int done;
+    if (!done) {
+        Mat_LogInitFunc("gearscope", mat_log);
+        done = 1;
+    }
+    import_matio_last[0] = 0;
 }
 

@@ -24,6 +24,7 @@
 #include "units.h"
 
 #include <matio.h>
+#include <sndfile.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -570,6 +571,45 @@ static void separators(void)
         sigset_free(&s);
 }
 
+
+/* ---- a sound file from elsewhere: libsndfile's normalised doubles ----------- */
+
+static void foreign_wav(void)
+{
+    /* 16-bit PCM, 2 channels at 8 kHz, codes k*256 and -k*128 written as
+     * shorts: read back as code / 2^15, full scale 1, channels ch1 ch2 */
+    const char *p = tmp_path("foreign.wav");
+    SF_INFO si = {0};
+    si.samplerate = 8000;
+    si.channels = 2;
+    si.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+    SNDFILE *f = sf_open(p, SFM_WRITE, &si);
+    short frames[2 * 100];
+    for (int k = 0; k < 100; k++) {
+        frames[2 * k] = (short)((k - 50) * 256);
+        frames[2 * k + 1] = (short)(-(k - 50) * 128);
+    }
+    sf_writef_short(f, frames, 100);
+    sf_close(f);
+    gs_sigset s;
+    import_info info;
+    gs_err e = {""};
+    int rc = import_read(p, &s, &info, &e);
+    check_int(rc, GS_OK, "a foreign 16-bit WAV: read");
+    if (rc != GS_OK)
+        return;
+    check_true(s.ncols == 2 && !strcmp(s.col[0].name, "ch1") && !strcmp(s.col[1].name, "ch2") && !s.col[0].unit[0] &&
+               s.col[0].fs == 8000 && s.col[0].n == 100, "a foreign WAV: ch1 ch2, no unit, 8000 Hz, 100 frames");
+    double err = 0;
+    for (int k = 0; k < 100; k++) {
+        err = fmax(err, fabs(s.col[0].x[k] - (k - 50) * 256 / 32768.0));
+        err = fmax(err, fabs(s.col[1].x[k] + (k - 50) * 128 / 32768.0));
+    }
+    check_abs(err, 0, 0, "a foreign WAV: samples are code / 2^15 exactly (full scale 1)");
+    check_str(s.format, "WAV", "a foreign WAV: the format");
+    sigset_free(&s);
+}
+
 /* ---- units ------------------------------------------------------------- */
 
 static void units_checks(void)
@@ -646,6 +686,7 @@ void test_import(void)
     mat_versions();
     apply_checks();
     separators();
+    foreign_wav();
     test_import_bad();
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", import_tmp);
