@@ -96,7 +96,7 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
             return GS_ERR;
         double fs = sv[i].per_sample ? 0 : sv[i].fs;
         col[i] = (export_col){sv[i].name, sv[i].unit, sv[i].x + sp.i0, sp.i1 - sp.i0, fs,
-                              fs > 0 ? sp.from : 0};
+                              fs > 0 ? sp.from : 0, sv[i].domain == DOM_ANGLE};
         if (!first)
             first = sv[i].set;
     }

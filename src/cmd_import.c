@@ -89,8 +89,9 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         snprintf(grid, sizeof grid, "of several lengths and rates (signals %s lists them) from %s (%s)", set->name,
                  rq.file, set->format);
     else if (c0->fs > 0)
-        snprintf(grid, sizeof grid, "of %zu samples at %.9g Hz (%.6g s) from %s (%s)", c0->n, c0->fs,
-                 (double)c0->n / c0->fs, rq.file, set->format);
+        snprintf(grid, sizeof grid, "of %zu samples at %.9g %s (%.6g %s) from %s (%s)", c0->n, c0->fs,
+                 c0->domain == DOM_ANGLE ? "per rev" : "Hz", (double)c0->n / c0->fs,
+                 c0->domain == DOM_ANGLE ? "rev" : "s", rq.file, set->format);
     else
         snprintf(grid, sizeof grid, "of %zu samples from %s (%s), with no sampling rate: frequencies are in "
                  "cycles/sample (give fs= for Hz)", c0->n, rq.file, set->format);

@@ -137,7 +137,7 @@ static int finish(const char *tmp, const char *path, int rc, gs_err *e)
 static int same_grid(const export_spec *sp, gs_err *e)
 {
     for (size_t i = 1; i < sp->ncols; i++)
-        if (sp->col[i].n != sp->col[0].n || sp->col[i].fs != sp->col[0].fs)
+        if (sp->col[i].n != sp->col[0].n || sp->col[i].fs != sp->col[0].fs || sp->col[i].angle != sp->col[0].angle)
             return gs_fail(e, "%s holds signals of one length and rate: '%s' has %zu samples at %g Hz, '%s' %zu "
                            "at %g Hz (export them apart, or as uff)", format_names[sp->format], sp->col[0].name,
                            sp->col[0].n, sp->col[0].fs, sp->col[i].name, sp->col[i].n, sp->col[i].fs);
@@ -176,11 +176,13 @@ static int write_csv(const export_spec *sp, gs_err *e)
     const export_col *c0 = &sp->col[0];
     fputs(sp->provenance ? sp->provenance : "# " EXPORT_MAGIC " " GS_VERSION " export\n", f);
     /* the rate exactly: the time column is printed to 9 digits only */
-    if (c0->fs > 0)
+    if (c0->fs > 0 && c0->angle)
+        fprintf(f, "# samples per revolution = %.17g\n", c0->fs);
+    else if (c0->fs > 0)
         fprintf(f, "# fs = %.17g Hz\n", c0->fs);
     int tcol = c0->fs > 0;
     if (tcol)
-        fprintf(f, "t [s]");
+        fprintf(f, c0->angle ? "rev [rev]" : "t [s]");
     for (size_t i = 0; i < sp->ncols; i++)
         fprintf(f, "%s%s [%s]", i || tcol ? "," : "", sp->col[i].name, sp->col[i].unit ? sp->col[i].unit : "");
     fprintf(f, "\n");
@@ -385,6 +387,10 @@ int export_write(const export_spec *sp, double *fullscale, gs_err *e)
         if (sp->col[i].n == 0)
             return gs_fail(e, "signal '%s' has no samples", sp->col[i].name);
     import_matio_quiet();
+    for (size_t i = 0; i < sp->ncols; i++)
+        if (sp->col[i].angle && sp->format != EXPORT_CSV)
+            return gs_fail(e, "'%s' is sampled in angle (samples per revolution): only csv holds it",
+                           sp->col[i].name);
     if (check_target(sp, e) != GS_OK)
         return GS_ERR;
     switch (sp->format) {

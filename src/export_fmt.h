@@ -39,6 +39,7 @@ typedef struct export_col {
     size_t n;
     double fs;          /* Hz, > 0 for every format but CSV (where 0 writes no time column) */
     double t0;
+    int angle;          /* fs samples per revolution, t0 in rev (a TSA): CSV only */
 } export_col;
 
 typedef struct export_spec {

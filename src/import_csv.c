@@ -29,6 +29,7 @@ typedef struct csv_cols {
     double *h;          /* the time column's printed half-ulp per row */
     long *line;         /* the file line of each row */
     int tcol;           /* the time column, or -1 */
+    int angle;          /* it is "rev [rev]": the angle axis of a TSA export */
 } csv_cols;
 
 static void cols_free(csv_cols *c)
@@ -215,6 +216,8 @@ int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err 
             double v;
             if (!have_first && sscanf(l, "# fs = %lf", &v) == 1 && v > 0 && isfinite(v))
                 fs_given = v;
+            if (!have_first && sscanf(l, "# samples per revolution = %lf", &v) == 1 && v > 0 && isfinite(v))
+                fs_given = v;
             continue;
         }
         if (!have_first)
@@ -301,9 +304,11 @@ int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err 
         if (header_line) {
             if (c->tcol < 0 && c->n == 0)
                 for (size_t i = 0; i < c->ncols; i++)
-                    if ((!strcmp(c->name[i], "t") || !strcmp(c->name[i], "time")) &&
-                        (!c->unit[i][0] || !strcmp(c->unit[i], "s"))) {
+                    if (((!strcmp(c->name[i], "t") || !strcmp(c->name[i], "time")) &&
+                         (!c->unit[i][0] || !strcmp(c->unit[i], "s"))) ||
+                        (!strcmp(c->name[i], "rev") && !strcmp(c->unit[i], "rev"))) {
                         c->tcol = (int)i;
+                        c->angle = !strcmp(c->name[i], "rev");
                         break;
                     }
             /* a printed 0 is exact (%g prints 0 for zero alone), and the
@@ -332,7 +337,8 @@ int import_read_csv(const char *path, gs_sigset *set, import_info *info, gs_err 
             continue;
         char src[64];
         snprintf(src, sizeof src, "column %zu", i + 1);
-        if ((rc = sigset_add(set, c->name[i], c->unit[i], c->x[i], c->n, fs, t0, DOM_TIME, src, e)) == GS_OK)
+        if ((rc = sigset_add(set, c->name[i], c->unit[i], c->x[i], c->n, fs, t0, c->angle ? DOM_ANGLE : DOM_TIME,
+                             src, e)) == GS_OK)
             c->x[i] = NULL;
     }
     if (rc == GS_OK) {
