@@ -17,8 +17,9 @@ void test_gnuplot(void);
 void test_tui_plot(void);
 void test_opts(void);
 void test_views(void);
+void test_dsp(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, test_dsp, NULL};
 
 int main(void)
 {
