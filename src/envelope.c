@@ -71,9 +71,15 @@ int envelope_spectrum(const double *x, size_t n, double fs, const double *band, 
     if (!y)
         return gs_fail(e, "out of memory for %zu samples", n);
     int rc = GS_OK;
-    if (band) {
+    /* a band from 0 is a low-pass, one to fs/2 a high-pass, 0 .. fs/2 no filter */
+    int lo = band && band[0] > 0, hi = band && band[1] < fs / 2;
+    if (band && !(band[0] < band[1]))
+        return free(y), gs_fail(e, "band '%g:%g' Hz is not allowed: it needs 0 <= lo < hi <= %g Hz (fs/2)",
+                                band[0], band[1], fs / 2);
+    if (lo || hi) {
         sos_filter f;
-        rc = butter_design(FILTER_BAND, order, band[0], band[1], fs, &f, e);
+        rc = butter_design(lo && hi ? FILTER_BAND : lo ? FILTER_HIGH : FILTER_LOW, order, lo ? band[0] : band[1],
+                           band[1], fs, &f, e);
         if (rc == GS_OK) {
             rc = sos_filtfilt(&f, x, n, y, e);
             sos_filter_free(&f);

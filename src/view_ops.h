@@ -147,4 +147,97 @@ typedef struct order_result {
 int view_ordermap_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
 int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_result *r, gs_err *e);
 
+/* ---- measured-record diagnosis: filters, envelope, kurtogram,
+ * integration, cepstrum (view_dsp.c, on dsp.h) ------------------------------ */
+
+#define FILTER_ORDER_DEFAULT 4
+
+/* "LO:HI" (each "2000", "2kHz", "2000Hz") into Hz. */
+int view_band_parse(const char *cmd, const char *text, double band[2], gs_err *e);
+
+/* A zero-phase Butterworth of the signal as a new signal of its set:
+ * band=LO:HI (band-pass), low=F alone (high-pass above F), high=F alone
+ * (low-pass below F); named as= or NAME_bp, _hp, _lp. */
+typedef struct filter_request {
+    opt_text signal, band, as;
+    opt_num low, high;          /* Hz */
+    opt_int order;              /* the design order (default FILTER_ORDER_DEFAULT) */
+    const char *command;
+} filter_request;
+typedef struct filter_result {
+    int kind;                   /* a filter_kind */
+    double f1, f2;              /* the band's edges, Hz (0: none) */
+    int order;                  /* design; the zero-phase filter's is twice it */
+    size_t padlen, n;
+    double fs;
+    char name[SIGSET_NAME_MAX], set[SIGSET_NAME_MAX], from[SIGSET_NAME_MAX];
+} filter_result;
+int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *r, gs_err *e);
+
+/* The envelope spectrum (views.env, spectral_last = SPECTRAL_ENVELOPE):
+ * band=LO:HI, or auto (the default: the kurtogram's band, whose view is
+ * kept too); as= also keeps the envelope as a signal. */
+typedef struct envelope_request {
+    analysis_request a;
+    opt_text band, as;
+    opt_int order, level;
+} envelope_request;
+typedef struct envelope_result {
+    double band[2];             /* Hz */
+    int filtered;               /* 0: the band is all of 0 .. fs/2 (no filter) */
+    int order;
+    int auto_band, nlevel;      /* from a kurtogram of nlevel levels: */
+    double kurt_level, kurtosis;
+    size_t samples, strongest;  /* the bin of the largest value above DC */
+    double fs;
+    spectrum_opts so;
+    char as[SIGSET_NAME_MAX];
+} envelope_result;
+int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_result *r, gs_err *e);
+
+typedef struct kurtogram_request {
+    opt_text signal;
+    opt_int level;              /* default kurtogram_default_level */
+    opt_num from, to;
+    const char *command;
+} kurtogram_request;
+typedef struct kurtogram_result {
+    size_t samples;
+    double fs;
+    int nlevel;
+    double best_level, fc, bw, kurtosis;
+} kurtogram_result;
+int view_kurtogram_compute(gs_session *s, const kurtogram_request *rq, kurtogram_result *r, gs_err *e);
+
+/* An acceleration (g, m/s^2) integrated in the frequency domain in band=
+ * (default 10:1000 Hz) to mm/s or um, as a new signal (as=, or NAME_vel,
+ * NAME_disp); with the ISO 10816 velocity rms of the acceleration. */
+enum { INTEGRATE_TO_VELOCITY, INTEGRATE_TO_DISPLACEMENT };
+typedef struct integrate_request {
+    opt_text signal, band, as;
+    opt_int to;
+    const char *command;
+} integrate_request;
+typedef struct integrate_result {
+    int times;
+    double band[2], rms, iso_rms, fs, to_mps2;
+    int iso_ok;
+    char iso_note[160];
+    size_t n;
+    char name[SIGSET_NAME_MAX], set[SIGSET_NAME_MAX], from[SIGSET_NAME_MAX], unit[24], from_unit[24];
+} integrate_result;
+int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate_result *r, gs_err *e);
+
+/* The real cepstrum (views.cep, spectral_last = SPECTRAL_CEPSTRUM). */
+typedef struct cepstrum_request {
+    opt_text signal;
+    opt_num from, to;
+    const char *command;
+} cepstrum_request;
+typedef struct cepstrum_result {
+    size_t samples, strongest;  /* the largest past 1 ms */
+    double fs;
+} cepstrum_result;
+int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_result *r, gs_err *e);
+
 #endif
