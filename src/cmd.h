@@ -91,6 +91,9 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv);
 int export_campbell(gs_ctx *ctx, int argc, lex_word *argv);
 int export_spectrum(gs_ctx *ctx, int argc, lex_word *argv);
 int export_peaks(gs_ctx *ctx, int argc, lex_word *argv);
+int export_envelope(gs_ctx *ctx, int argc, lex_word *argv);
+int export_kurtogram(gs_ctx *ctx, int argc, lex_word *argv);
+int export_cepstrum(gs_ctx *ctx, int argc, lex_word *argv);
 int export_stft(gs_ctx *ctx, int argc, lex_word *argv);
 int export_waterfall(gs_ctx *ctx, int argc, lex_word *argv);
 int export_rpmmap(gs_ctx *ctx, int argc, lex_word *argv);
@@ -144,5 +147,7 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_save, cmd_source, cmd_status, cmd_quit, cmd_stiffness, cmd_export,
     cmd_run, cmd_signals, cmd_modes, cmd_spectrum, cmd_peaks, cmd_stft, cmd_waterfall,
     cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
+/* measured-record diagnosis (cmd_dsp.c) */
+extern const command_def cmd_filter, cmd_envelope, cmd_kurtogram, cmd_integrate, cmd_cepstrum;
 
 #endif

@@ -648,3 +648,35 @@ int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
     return export_map(ctx, argc, argv, "ordermap", &v->ordermap_m, &v->ordermap, "rpm", "rpm", "order",
                       "order");
 }
+
+/* ---- the views of measured-record diagnosis (cmd_dsp.c computes them) ----------- */
+
+int export_envelope(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    return export_spectrum_like(ctx, argc, argv, "envelope", &v->env_m, &v->env, "freq", "Hz");
+}
+
+int export_cepstrum(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    return export_spectrum_like(ctx, argc, argv, "cepstrum", &v->cep_m, &v->cep, "quefrency", "s");
+}
+
+/* one row per band cell: the level, the cell's centre, the band's kurtosis */
+int export_kurtogram(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    const tf_map *k = &v->kurt;
+    csv_doc d;
+    const char *path;
+    if (view_begin(ctx, "kurtogram", &v->kurt_m, argc, argv, &d, &path) != GS_OK)
+        return GS_ERR;
+    fprintf(d.f, "# highest: kurtosis %.9g, band centre %.9g Hz, width %.9g Hz\n", v->kurt_best[2], v->kurt_best[0],
+            v->kurt_best[1]);
+    fprintf(d.f, "level,freq [Hz],kurtosis\n");
+    for (size_t i = 0; i < k->nx; i++)
+        for (size_t j = 0; j < k->ny; j++)
+            fprintf(d.f, "%.6g,%.12g,%.9g\n", k->x[i], k->y[j], k->v[i * k->ny + j]);
+    return view_commit(ctx, &d, path, k->nx * k->ny, "kurtogram");
+}

@@ -108,8 +108,8 @@ static const opt_def envelope_options[] = {
     OPT_PARAM_(envelope_request, a.db, "db", P_DB, NULL, "the db parameter", "on: levels in dB re ref"),
     OPT_TEXT_(envelope_request, a.ref, "ref", NULL, "1", "the dB reference, a positive number in the signal's unit"),
     OPT_PARAM_(envelope_request, a.detrend, "detrend", P_DETREND, NULL, "the detrend parameter", "mean or none"),
-    OPT_QUANTITY_(envelope_request, a.from, "from", Q_TIME, "s", NULL, "the start", "the span's start in s"),
-    OPT_QUANTITY_(envelope_request, a.to, "to", Q_TIME, "s", NULL, "the end", "the span's end in s"),
+    OPT_QUANTITY_(envelope_request, a.from, "t0", Q_TIME, "s", NULL, "the start", "the time window's start in s"),
+    OPT_QUANTITY_(envelope_request, a.to, "t1", Q_TIME, "s", NULL, "the end", "the time window's end in s"),
     OPT_TEXT_(envelope_request, as, "as", NULL, "none", "also keep the envelope as a signal of this name"),
     OPT_END,
 };
@@ -164,9 +164,9 @@ static int do_envelope(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_envelope = {
     "envelope", do_envelope,
     "envelope [signal=] [band=auto|LO:HI] [order=4] [level=] [nfft=] [window=] [overlap=] [scale=] [db=] "
-    "[ref=] [detrend=] [from=] [to=] [as=NAME]",
+    "[ref=] [detrend=] [t0=] [t1=] [as=NAME]",
     "envelope spectrum: band-pass, Hilbert envelope, its spectrum (bearing diagnosis)",
-    "The signal over from..to is band-passed (zero-phase Butterworth, as\n"
+    "The signal over t0..t1 is band-passed (zero-phase Butterworth, as\n"
     "filter), its analytic signal taken through the FFT (scipy.signal.hilbert),\n"
     "and the spectrum of its modulus, the mean removed, computed as spectrum\n"
     "computes (window, nfft, overlap, scale, db, ref): the repetition rates of\n"
@@ -187,8 +187,8 @@ static const opt_def kurtogram_options[] = {
     OPT_TEXT_(kurtogram_request, signal, "signal", NULL, "the signal parameter", "the signal (SET.NAME or NAME)"),
     OPT_INT_(kurtogram_request, level, "level", 1, 20, NULL, "7, or floor(log2 n) - 7 when less",
              "the deepest level: bands down to fs/2^(level+1)"),
-    OPT_QUANTITY_(kurtogram_request, from, "from", Q_TIME, "s", NULL, "the start", "the span's start in s"),
-    OPT_QUANTITY_(kurtogram_request, to, "to", Q_TIME, "s", NULL, "the end", "the span's end in s"),
+    OPT_QUANTITY_(kurtogram_request, from, "t0", Q_TIME, "s", NULL, "the start", "the time window's start in s"),
+    OPT_QUANTITY_(kurtogram_request, to, "t1", Q_TIME, "s", NULL, "the end", "the time window's end in s"),
     OPT_END,
 };
 
@@ -212,7 +212,7 @@ static int do_kurtogram(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_kurtogram = {
     "kurtogram", do_kurtogram,
-    "kurtogram [signal=] [level=] [from=] [to=]",
+    "kurtogram [signal=] [level=] [t0=] [t1=]",
     "Antoni's fast kurtogram: the band where transients stand out most",
     "The spectral kurtosis (of the complex envelope, 0 for Gaussian noise)\n"
     "of every band of Antoni's 1/3-binary filter tree (\"Fast computation\n"
@@ -284,8 +284,8 @@ const command_def cmd_integrate = {
 
 static const opt_def cepstrum_options[] = {
     OPT_TEXT_(cepstrum_request, signal, "signal", NULL, "the signal parameter", "the signal (SET.NAME or NAME)"),
-    OPT_QUANTITY_(cepstrum_request, from, "from", Q_TIME, "s", NULL, "the start", "the span's start in s"),
-    OPT_QUANTITY_(cepstrum_request, to, "to", Q_TIME, "s", NULL, "the end", "the span's end in s"),
+    OPT_QUANTITY_(cepstrum_request, from, "t0", Q_TIME, "s", NULL, "the start", "the time window's start in s"),
+    OPT_QUANTITY_(cepstrum_request, to, "t1", Q_TIME, "s", NULL, "the end", "the time window's end in s"),
     OPT_END,
 };
 
@@ -310,7 +310,7 @@ static int do_cepstrum(gs_ctx *ctx, int argc, lex_word *argv)
 
 const command_def cmd_cepstrum = {
     "cepstrum", do_cepstrum,
-    "cepstrum [signal=] [from=] [to=]",
+    "cepstrum [signal=] [t0=] [t1=]",
     "real cepstrum of a signal: families of harmonics and sidebands as rahmonics",
     "c = real(IDFT(log |DFT(x)|)) of the span in one transform, against the\n"
     "quefrency in s (k/fs, up to half the span): a family of lines spaced\n"

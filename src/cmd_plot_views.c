@@ -29,7 +29,7 @@ static int axis_range(plot_job *j, const double *axis, size_t n, const char *uni
 
 /* ---- spectrum -------------------------------------------------------------------- */
 
-static int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
                               const char *xname, const char *xunit, int with_peaks)
 {
     gs_session *s = j->ctx->session;

@@ -11,6 +11,7 @@ const command_def *const command_table[] = {
     &cmd_source, &cmd_status, &cmd_stiffness, &cmd_modes, &cmd_run,
     &cmd_signals, &cmd_drop, &cmd_import, &cmd_spectrum, &cmd_peaks, &cmd_stft, &cmd_waterfall,
     &cmd_rpmmap, &cmd_ordermap, &cmd_orderspectrum, &cmd_plot, &cmd_export, &cmd_history, &cmd_tui,
+    &cmd_filter, &cmd_envelope, &cmd_kurtogram, &cmd_integrate, &cmd_cepstrum,
     &cmd_quit, NULL,
 };
 

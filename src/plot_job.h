@@ -114,4 +114,10 @@ double plot_view_fs(const gs_session *s, const view_meta *m);
  * parameters), "paper: imported FILE" for an imported one. */
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n);
 
+/* A spectrum-like view as a line (cmd_plot_views.c): the maximum of each
+ * pixel column, titled "HEAD | WHAT of SIGNAL, span, window, bins";
+ * with_peaks: the labelled peaks of the last spectrum annotated. */
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                       const char *xname, const char *xunit, int with_peaks);
+
 #endif

@@ -59,13 +59,16 @@ static void meta_of(const gs_session *s, view_meta *m, const signal_view *sv, co
     str_copy(m->signal, sv->name, sizeof m->signal);
     str_copy(m->unit, sv->unit, sizeof m->unit);
     m->per_sample = sv->per_sample;
+    m->fs = sv->fs;
     m->from_run = sv->from_run;
     m->from = sp->from;
     m->to = sp->to;
     m->ref = 1;
+    m->serial = sv->serial;
     if (sv->set) {
-        m->serial = sv->set->serial;
-        str_copy(m->origin, sv->set->origin, sizeof m->origin);
+        str_copy(m->set, sv->set->name, sizeof m->set);
+        if (!sv->from_run)
+            str_copy(m->origin, sv->set->origin, sizeof m->origin);
     }
     str_copy(m->command, command ? command : "", sizeof m->command);
     view_speed_over(sv, sp, m);
@@ -406,6 +409,7 @@ int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_re
     spectrum_free(&v->cep);
     v->cep = c;
     meta_of(s, &v->cep_m, &sv, &sp, rq->command);
+    v->cep_m.unit[0] = '\0';           /* a logarithm's: no unit */
     v->spectral_last = SPECTRAL_CEPSTRUM;
     memset(r, 0, sizeof *r);
     r->samples = sp.i1 - sp.i0;

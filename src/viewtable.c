@@ -10,6 +10,9 @@ static const view_meta *waterfall_meta(const analysis_views *v) { return &v->wf_
 static const view_meta *rpmmap_meta(const analysis_views *v) { return &v->rpmmap_m; }
 static const view_meta *ordermap_meta(const analysis_views *v) { return &v->ordermap_m; }
 static const view_meta *orderspectrum_meta(const analysis_views *v) { return &v->orderspec_m; }
+static const view_meta *envelope_meta(const analysis_views *v) { return &v->env_m; }
+static const view_meta *kurtogram_meta(const analysis_views *v) { return &v->kurt_m; }
+static const view_meta *cepstrum_meta(const analysis_views *v) { return &v->cep_m; }
 
 /* Plot lists its kinds in this order; export lists the model's data first. */
 const view_kind view_kinds[] = {
@@ -29,6 +32,12 @@ const view_kind view_kinds[] = {
      Q_SPEED, NULL, "the last order map, speed x order"},
     {"orderspectrum", orderspectrum_meta, &cmd_orderspectrum, export_orderspectrum, export_file_options,
      plot_kind_orderspectrum, Q_NONE, NULL, "the last order spectrum, against orders of the pinion shaft"},
+    {"envelope", envelope_meta, &cmd_envelope, export_envelope, export_file_options, plot_kind_envelope, Q_FREQ,
+     NULL, "the last envelope spectrum, titled with its band"},
+    {"kurtogram", kurtogram_meta, &cmd_kurtogram, export_kurtogram, export_file_options, plot_kind_kurtogram,
+     Q_FREQ, NULL, "the last kurtogram: level x frequency, colour the spectral kurtosis, the chosen band marked"},
+    {"cepstrum", cepstrum_meta, &cmd_cepstrum, export_cepstrum, export_file_options, plot_kind_cepstrum, Q_TIME,
+     NULL, "the last real cepstrum against the quefrency (s)"},
     {"stiffness", NULL, NULL, export_stiffness, export_stiffness_options, plot_kind_stiffness, Q_NONE, "ecc",
      "the mesh stiffness of both stages over one pinion revolution, per eccentricity (the paper's Fig. 19)"},
     {"signals", NULL, NULL, export_signals, export_signals_options, NULL, Q_NONE, NULL,

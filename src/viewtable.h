@@ -92,5 +92,9 @@ int plot_kind_ordermap(plot_job *j);
 int plot_kind_orderspectrum(plot_job *j);
 int plot_kind_stiffness(plot_job *j);
 int plot_kind_campbell(plot_job *j);
+/* measured-record diagnosis (cmd_plot_dsp.c) */
+int plot_kind_envelope(plot_job *j);
+int plot_kind_kurtogram(plot_job *j);
+int plot_kind_cepstrum(plot_job *j);
 
 #endif
