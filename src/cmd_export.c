@@ -42,8 +42,8 @@ static const opt_def *export_choice_opts(const char *what)
 
 const command_def cmd_export = {
     "export", do_export,
-    "export stiffness|signals|campbell|spectrum|peaks|stft|waterfall|rpmmap|ordermap|orderspectrum "
-    "file=PATH [ecc=LIST] [signals=LIST] [t0=] [t1=] [rpm=]",
+    "export stiffness|signals|campbell|spectrum|peaks|stft|waterfall|rpmmap|ordermap|orderspectrum|"
+    "envelope|kurtogram|cepstrum file=PATH [ecc=LIST] [signals=LIST] [t0=] [t1=] [rpm=]",
     "write computed data to a CSV file",
     "Writes CSV in the workbench's convention: '#' provenance lines (gearscope\n"
     "and its version, the session, the command, the parameters used), one\n"
@@ -63,6 +63,9 @@ const command_def cmd_export = {
     "export stft|waterfall|rpmmap|ordermap file=PATH: the matrix in long\n"
     "format, one row per cell (time or rpm, freq or order, value), with the\n"
     "command that made the view and its signal and span in the header.\n"
+    "export envelope|cepstrum file=PATH: freq (or quefrency, s) and value;\n"
+    "export kurtogram file=PATH: level, freq, kurtosis per cell of the finest\n"
+    "grid, the band of highest kurtosis in the header.\n"
     "An existing file is replaced only if it is a gearscope export (unless\n"
     "overwrite is on).",
     COMPLETE_FILE,

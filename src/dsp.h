@@ -67,9 +67,10 @@ int analytic_signal(const double *x, size_t n, double *re, double *im, gs_err *e
 int envelope_of(const double *x, size_t n, double *env, gs_err *e);
 
 /* The envelope spectrum: x band-passed in [band[0], band[1]] Hz by a
- * zero-phase Butterworth of design order `order` (band[0] <= 0: a
- * low-pass at band[1]; band[1] >= fs/2: a high-pass at band[0]; both, or
- * band NULL: no filter, which is what a kurtogram's level 0 proposes),
+ * zero-phase Butterworth of design order `order` (0 <= band[0] < band[1]
+ * <= fs/2; band[0] = 0: a low-pass at band[1]; band[1] = fs/2: a
+ * high-pass at band[0]; both, or band NULL: no filter, which is what a
+ * kurtogram's level 0 proposes),
  * its envelope, the envelope's mean removed, and spectrum_compute with *o
  * (so the scale is the spectrum's: a modulation of amplitude a at a bin
  * centre reads a in SCALE_PEAK).  env_out, when not NULL, receives the

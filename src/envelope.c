@@ -73,7 +73,7 @@ int envelope_spectrum(const double *x, size_t n, double fs, const double *band, 
     int rc = GS_OK;
     /* a band from 0 is a low-pass, one to fs/2 a high-pass, 0 .. fs/2 no filter */
     int lo = band && band[0] > 0, hi = band && band[1] < fs / 2;
-    if (band && !(band[0] < band[1]))
+    if (band && !(band[0] >= 0 && band[0] < band[1] && band[1] <= fs / 2))
         return free(y), gs_fail(e, "band '%g:%g' Hz is not allowed: it needs 0 <= lo < hi <= %g Hz (fs/2)",
                                 band[0], band[1], fs / 2);
     if (lo || hi) {

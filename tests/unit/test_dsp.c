@@ -289,7 +289,7 @@ static void test_envelope(void)
     }
     double bad[2] = {4000, 6000};
     check_int(envelope_spectrum(x, n, fs, bad, 4, &o, &s, NULL, &e), GS_ERR, "envelope band above fs/2 refused");
-    check_str(e.msg, "band '4000:6000' Hz is not allowed: it needs 0 < lo < hi < 5000 Hz (fs/2)", "its message");
+    check_str(e.msg, "band '4000:6000' Hz is not allowed: it needs 0 <= lo < hi <= 5000 Hz (fs/2)", "its message");
     free(x), free(env), free(want);
 }
 
