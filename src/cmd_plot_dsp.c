@@ -17,7 +17,7 @@ int plot_kind_envelope(plot_job *j)
     const analysis_views *v = &j->ctx->session->views;
     char what[96];
     snprintf(what, sizeof what, "envelope spectrum (band %.6g-%.6g Hz)", v->env_band[0], v->env_band[1]);
-    return plot_spectrum_like(j, j->m, &v->env, what, "frequency", "Hz", 0);
+    return plot_spectrum_like(j, j->m, &v->env, what, "frequency", "Hz", SPECTRAL_ENVELOPE);
 }
 
 /* ---- kurtogram ------------------------------------------------------------------- */

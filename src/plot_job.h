@@ -71,6 +71,12 @@ int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, d
 /* Fix only the left and right edges (before the title, which is centred
  * over the plot area); plot_frame then takes the same l and r. */
 void plot_hmargins(plot_job *j, double l, double r);
+/* A spectrum-like view as a line over its abscissa (xname [xunit]), the
+ * peaks marked when they were found in this very view (peaks_kind: its
+ * spectral_kind, 0: never); `what` names it in the title. */
+int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
+                       const char *xname, const char *xunit, int peaks_kind);
+
 /* Data to picture pixels in a framed job. */
 double plot_px(const plot_job *j, double x);
 double plot_py(const plot_job *j, double y);
@@ -113,11 +119,5 @@ double plot_view_fs(const gs_session *s, const view_meta *m);
 /* "paper: ecc 100 um, 1240 rpm, Tin 50 N m" for a run's view (its run's
  * parameters), "paper: imported FILE" for an imported one. */
 void plot_title_head(const gs_session *s, const view_meta *m, char *buf, size_t n);
-
-/* A spectrum-like view as a line (cmd_plot_views.c): the maximum of each
- * pixel column, titled "HEAD | WHAT of SIGNAL, span, window, bins";
- * with_peaks: the labelled peaks of the last spectrum annotated. */
-int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, const char *what,
-                       const char *xname, const char *xunit, int with_peaks);
 
 #endif

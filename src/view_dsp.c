@@ -302,7 +302,7 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
     meta_of(s, &v->env_m, &sv, &sp, a->command);
     v->env_m.db = db;
     v->env_m.ref = ref;
-    v->spectral_last = SPECTRAL_ENVELOPE;
+    views_spectral_made(v, SPECTRAL_ENVELOPE);
     if (have_k) {
         kurtogram_keep(s, &k, &sv, &sp, a->command);
         kurtogram_free(&k);
@@ -410,7 +410,7 @@ int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_re
     v->cep = c;
     meta_of(s, &v->cep_m, &sv, &sp, rq->command);
     v->cep_m.unit[0] = '\0';           /* a logarithm's: no unit */
-    v->spectral_last = SPECTRAL_CEPSTRUM;
+    views_spectral_made(v, SPECTRAL_CEPSTRUM);
     memset(r, 0, sizeof *r);
     r->samples = sp.i1 - sp.i0;
     r->fs = sv.fs;
