@@ -33,6 +33,16 @@ static void qualified(char *buf, size_t n, const char *set, const char *name)
         snprintf(buf, n, "%s", name);
 }
 
+/* "(N samples at FS Hz)", or without a rate "(N samples, no sampling rate)" */
+static const char *rate_text(char *buf, size_t n, size_t samples, double fs, int per_sample)
+{
+    if (per_sample)
+        snprintf(buf, n, "%zu samples, no sampling rate: frequencies in cycles/sample", samples);
+    else
+        snprintf(buf, n, "%zu samples at %.9g Hz", samples, fs);
+    return buf;
+}
+
 #define ORDER_HELP "the Butterworth design order (the zero-phase filter's is twice it)"
 
 /* ---- filter ------------------------------------------------------------------- */
@@ -56,18 +66,19 @@ static int do_filter(gs_ctx *ctx, int argc, lex_word *argv)
     filter_result r;
     if (view_filter_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
-    char what[96], to[2 * SIGSET_NAME_MAX + 2];
+    char what[96], to[2 * SIGSET_NAME_MAX + 2], rate[96];
+    const char *fu = r.per_sample ? "cycles/sample" : "Hz";
     if (r.kind == FILTER_BAND)
-        snprintf(what, sizeof what, "band-pass %.6g .. %.6g Hz", r.f1, r.f2);
+        snprintf(what, sizeof what, "band-pass %.6g .. %.6g %s", r.f1, r.f2, fu);
     else if (r.kind == FILTER_HIGH)
-        snprintf(what, sizeof what, "high-pass above %.6g Hz", r.f1);
+        snprintf(what, sizeof what, "high-pass above %.6g %s", r.f1, fu);
     else
-        snprintf(what, sizeof what, "low-pass below %.6g Hz", r.f2);
+        snprintf(what, sizeof what, "low-pass below %.6g %s", r.f2, fu);
     qualified(to, sizeof to, r.set, r.name);
     fprintf(ctx->out, "filter: %s %s, Butterworth of design order %d, zero-phase (forward-backward: "
             "effective order %d, -6 dB at the edges), %zu samples of odd padding at each end\n",
             r.from, what, r.order, 2 * r.order, r.padlen);
-    fprintf(ctx->out, "filter: -> %s (%zu samples at %.9g Hz)\n", to, r.n, r.fs);
+    fprintf(ctx->out, "filter: -> %s (%s)\n", to, rate_text(rate, sizeof rate, r.n, r.fs, r.per_sample));
     return GS_OK;
 }
 
@@ -82,7 +93,8 @@ const command_def cmd_filter = {
     "no phase shift, and an effective order of twice the design order\n"
     "(-6 dB at the edges).  band=LO:HI is a band-pass; low=F alone a\n"
     "high-pass above F; high=F alone a low-pass below F (low= and high=\n"
-    "together are band=).  Edges in Hz inside (0, fs/2).  The result is a\n"
+    "together are band=).  Edges in Hz inside (0, fs/2), or in cycles/sample\n"
+    "inside (0, 0.5) for a record without a sampling rate.  The result is a\n"
     "new signal of the signal's set, NAME_bp, NAME_hp or NAME_lp unless\n"
     "as= names it; made again, it is replaced.  docs/analysis.md, \"Filters\n"
     "and envelope\", has the design.",
@@ -137,26 +149,27 @@ static int do_envelope(gs_ctx *ctx, int argc, lex_word *argv)
     const analysis_views *v = &ctx->session->views;
     const view_meta *m = &v->env_m;
     const spectrum *sp = &v->env;
-    char band[160], filt[160], unit[96];
+    char band[160], filt[160], unit[96], rate[96];
+    const char *fu = freq_unit(m);
     if (r.auto_band)
-        snprintf(band, sizeof band, "band %.6g .. %.6g Hz chosen by the kurtogram (level %.3g of %d, spectral "
-                 "kurtosis %.4g)", r.band[0], r.band[1], r.kurt_level, r.nlevel, r.kurtosis);
+        snprintf(band, sizeof band, "band %.6g .. %.6g %s chosen by the kurtogram (level %.3g of %d, spectral "
+                 "kurtosis %.4g)", r.band[0], r.band[1], fu, r.kurt_level, r.nlevel, r.kurtosis);
     else
-        snprintf(band, sizeof band, "band %.6g .. %.6g Hz", r.band[0], r.band[1]);
+        snprintf(band, sizeof band, "band %.6g .. %.6g %s", r.band[0], r.band[1], fu);
     if (!r.filtered)
         snprintf(filt, sizeof filt, "the whole band: no filter");
     else
         snprintf(filt, sizeof filt, "%s of design order %d (zero-phase: effective order %d)",
                  r.band[0] <= 0 ? "low-pass" : r.band[1] >= r.fs / 2 ? "high-pass" : "band-pass", r.order,
                  2 * r.order);
-    fprintf(ctx->out, "envelope: %s over %.9g .. %.9g s (%zu samples at %.9g Hz): %s, %s\n", m->signal, m->from,
-            m->to, r.samples, r.fs, band, filt);
-    value_unit(unit, sizeof unit, m->unit, r.so.scale, m->db, m->ref, "Hz");
+    fprintf(ctx->out, "envelope: %s over %.9g .. %.9g %s (%s): %s, %s\n", m->signal, m->from, m->to, time_unit(m),
+            rate_text(rate, sizeof rate, r.samples, r.fs, r.per_sample), band, filt);
+    value_unit(unit, sizeof unit, m->unit, r.so.scale, m->db, m->ref, fu);
     fprintf(ctx->out, "envelope: |analytic signal|, mean removed; its spectrum: %zu segment%s of %zu, %s window, "
-            "%zu bins of %.6g Hz; %s, %s\n", sp->segments, sp->segments == 1 ? "" : "s", sp->nfft,
-            window_name(r.so.window), sp->nbins, sp->df, scale_word(r.so.scale), unit);
-    fprintf(ctx->out, "envelope: strongest %.6g %s at %.6g Hz (bin %zu)%s%s\n",
-            display_value(sp->value[r.strongest], r.so.scale, m->db, m->ref), unit, sp->freq[r.strongest],
+            "%zu bins of %.6g %s; %s, %s\n", sp->segments, sp->segments == 1 ? "" : "s", sp->nfft,
+            window_name(r.so.window), sp->nbins, sp->df, fu, scale_word(r.so.scale), unit);
+    fprintf(ctx->out, "envelope: strongest %.6g %s at %.6g %s (bin %zu)%s%s\n",
+            display_value(sp->value[r.strongest], r.so.scale, m->db, m->ref), unit, sp->freq[r.strongest], fu,
             r.strongest, r.as[0] ? "; envelope kept as " : "", r.as);
     return GS_OK;
 }
@@ -202,11 +215,14 @@ static int do_kurtogram(gs_ctx *ctx, int argc, lex_word *argv)
     if (view_kurtogram_compute(ctx->session, &rq, &r, &ctx->err) != GS_OK)
         return GS_ERR;
     const view_meta *m = &ctx->session->views.kurt_m;
-    fprintf(ctx->out, "kurtogram: %s over %.9g .. %.9g s (%zu samples at %.9g Hz): %d levels, %d rows, bands "
-            "from %.6g Hz down to %.6g Hz\n", m->signal, m->from, m->to, r.samples, r.fs, r.nlevel, 2 * r.nlevel,
-            r.fs / 2, r.fs / pow(2, r.nlevel + 1));
-    fprintf(ctx->out, "kurtogram: highest spectral kurtosis %.4g at level %.3g: band %.6g .. %.6g Hz (centre "
-            "%.6g Hz, width %.6g Hz)\n", r.kurtosis, r.best_level, r.fc - r.bw / 2, r.fc + r.bw / 2, r.fc, r.bw);
+    const char *fu = freq_unit(m);
+    char rate[96];
+    fprintf(ctx->out, "kurtogram: %s over %.9g .. %.9g %s (%s): %d levels, %d rows, bands from %.6g %s down to "
+            "%.6g %s\n", m->signal, m->from, m->to, time_unit(m), rate_text(rate, sizeof rate, r.samples, r.fs,
+            r.per_sample), r.nlevel, 2 * r.nlevel, r.fs / 2, fu, r.fs / pow(2, r.nlevel + 1), fu);
+    fprintf(ctx->out, "kurtogram: highest spectral kurtosis %.4g at level %.3g: band %.6g .. %.6g %s (centre "
+            "%.6g %s, width %.6g %s)\n", r.kurtosis, r.best_level, r.fc - r.bw / 2, r.fc + r.bw / 2, fu, r.fc, fu,
+            r.bw, fu);
     return GS_OK;
 }
 
@@ -300,11 +316,14 @@ static int do_cepstrum(gs_ctx *ctx, int argc, lex_word *argv)
         return GS_ERR;
     const view_meta *m = &ctx->session->views.cep_m;
     const spectrum *c = &ctx->session->views.cep;
-    fprintf(ctx->out, "cepstrum: %s over %.9g .. %.9g s (%zu samples at %.9g Hz): real(IDFT(log |DFT|)), %zu "
-            "quefrencies 0 .. %.6g s in steps of %.6g s\n", m->signal, m->from, m->to, r.samples, r.fs, c->nbins,
-            c->freq[c->nbins - 1], c->df);
-    fprintf(ctx->out, "cepstrum: strongest past 1 ms %.6g at %.6g s (a period of %.6g Hz)\n", c->value[r.strongest],
-            c->freq[r.strongest], 1 / c->freq[r.strongest]);
+    const char *tu = time_unit(m);
+    char rate[96];
+    fprintf(ctx->out, "cepstrum: %s over %.9g .. %.9g %s (%s): real(IDFT(log |DFT|)), %zu quefrencies 0 .. %.6g %s "
+            "in steps of %.6g %s\n", m->signal, m->from, m->to, tu, rate_text(rate, sizeof rate, r.samples, r.fs,
+            r.per_sample), c->nbins, c->freq[c->nbins - 1], tu, c->df, tu);
+    fprintf(ctx->out, "cepstrum: strongest past %s %.6g at %.6g %s (a period of %.6g %s)\n",
+            r.per_sample ? "2 samples" : "1 ms", c->value[r.strongest], c->freq[r.strongest], tu,
+            1 / c->freq[r.strongest], freq_unit(m));
     return GS_OK;
 }
 

@@ -16,13 +16,16 @@
 
 /* ---- shared steps -------------------------------------------------------------- */
 
-/* A signal a filter in Hz can read: sampled in time at a known rate. */
-static int dsp_signal(const gs_session *s, const char *cmd, const opt_text *name, signal_view *sv, gs_err *e)
+/* A signal these analyses read: sampled in time, at a known rate when
+ * need_rate (integration needs physical units); without one frequencies
+ * are in cycles/sample (fs 1), as in every analysis. */
+static int dsp_signal(const gs_session *s, const char *cmd, const opt_text *name, int need_rate, signal_view *sv,
+                      gs_err *e)
 {
     const char *n = name->given ? name->v : params_text(&s->params, P_SIGNAL);
     if (view_find_signal(s, cmd, n, sv, e) != GS_OK)
         return GS_ERR;
-    if (sv->per_sample)
+    if (sv->per_sample && need_rate)
         return gs_fail(e, "%s: '%s' has no sampling rate, and frequencies in Hz need one (import it with fs=)",
                        cmd, sv->ref[0] ? sv->ref : sv->name);
     if (sv->domain != DOM_TIME)
@@ -31,22 +34,46 @@ static int dsp_signal(const gs_session *s, const char *cmd, const opt_text *name
     return GS_OK;
 }
 
-/* One frequency of a band, "2000", "2kHz" or "2000Hz", into Hz. */
-static int band_edge(const char *text, double *hz)
+/* One frequency of a band, "2000", "2kHz" or "2000Hz", into Hz; a plain
+ * number in cycles/sample when per_sample. */
+static int band_edge(const char *text, int per_sample, double *hz)
 {
+    if (per_sample) {
+        char *end;
+        *hz = strtod(text, &end);
+        return *text && !*end && isfinite(*hz) ? GS_OK : GS_ERR;
+    }
     gs_err pe;
     return quantity_parse(text, Q_FREQ, "Hz", "band", hz, &pe);
 }
 
-int view_band_parse(const char *cmd, const char *text, double band[2], gs_err *e)
+int view_band_parse(const char *cmd, const char *text, int per_sample, double band[2], gs_err *e)
 {
     char buf[128];
     str_copy(buf, text, sizeof buf);
     char *colon = strchr(buf, ':');
     if (colon)
         *colon = '\0';
-    if (!colon || band_edge(buf, &band[0]) != GS_OK || band_edge(colon + 1, &band[1]) != GS_OK)
-        return gs_fail(e, "%s: band must be LO:HI in Hz (2000:4000 or 2kHz:4kHz), got '%s'", cmd, text);
+    if (!colon || band_edge(buf, per_sample, &band[0]) != GS_OK || band_edge(colon + 1, per_sample, &band[1]) != GS_OK)
+        return per_sample ? gs_fail(e, "%s: band must be LO:HI in cycles/sample (0.1:0.2; no sampling rate), got "
+                                    "'%s'", cmd, text)
+                          : gs_fail(e, "%s: band must be LO:HI in Hz (2000:4000 or 2kHz:4kHz), got '%s'", cmd, text);
+    return GS_OK;
+}
+
+/* Without a sampling rate the numerics' checks (in Hz) are made here in
+ * cycles/sample, with the unit said: lo (0: none) and hi (0.5: none). */
+static int per_sample_band(const char *cmd, const signal_view *sv, int kind, const double band[2], gs_err *e)
+{
+    if (!sv->per_sample)
+        return GS_OK;
+    if (kind == FILTER_BAND && !(band[0] > 0 && band[0] < band[1] && band[1] < 0.5))
+        return gs_fail(e, "%s: band '%g:%g' cycles/sample is not allowed: it needs 0 < lo < hi < 0.5 (no sampling "
+                       "rate: frequencies in cycles/sample)", cmd, band[0], band[1]);
+    double f = kind == FILTER_HIGH ? band[0] : band[1];
+    if (kind != FILTER_BAND && !(f > 0 && f < 0.5))
+        return gs_fail(e, "%s: cutoff '%g' cycles/sample is not allowed: it needs 0 < f < 0.5 (no sampling rate: "
+                       "frequencies in cycles/sample)", cmd, f);
     return GS_OK;
 }
 
@@ -89,13 +116,13 @@ int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *
 {
     static const char cmd[] = "filter";
     signal_view sv;
-    if (dsp_signal(s, cmd, &rq->signal, &sv, e) != GS_OK)
+    if (dsp_signal(s, cmd, &rq->signal, 0, &sv, e) != GS_OK)
         return GS_ERR;
     double band[2] = {0, 0};
     if (rq->band.given && (rq->low.given || rq->high.given))
         return gs_fail(e, "%s: give band=LO:HI, or low= and/or high=, not both", cmd);
     if (rq->band.given) {
-        if (view_band_parse(cmd, rq->band.v, band, e) != GS_OK)
+        if (view_band_parse(cmd, rq->band.v, sv.per_sample, band, e) != GS_OK)
             return GS_ERR;
     } else if (rq->low.given || rq->high.given) {
         band[0] = rq->low.given ? rq->low.v : 0;
@@ -107,6 +134,8 @@ int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *
     filter_kind kind = rq->band.given || (rq->low.given && rq->high.given) ? FILTER_BAND
                        : rq->low.given ? FILTER_HIGH : FILTER_LOW;
     int order = rq->order.given ? (int)rq->order.v : FILTER_ORDER_DEFAULT;
+    if (per_sample_band(cmd, &sv, kind, band, e) != GS_OK)
+        return GS_ERR;
     sos_filter f;
     gs_err de;
     if (butter_design(kind, order, kind == FILTER_LOW ? band[1] : band[0], band[1], sv.fs, &f, &de) != GS_OK)
@@ -146,6 +175,7 @@ int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *
     r->padlen = padlen;
     r->n = sv.n;
     r->fs = sv.fs;
+    r->per_sample = sv.per_sample;
     str_copy(r->name, name, sizeof r->name);
     str_copy(r->set, set ? set : "", sizeof r->set);
     str_copy(r->from, sv.name, sizeof r->from);
@@ -196,7 +226,7 @@ int view_kurtogram_compute(gs_session *s, const kurtogram_request *rq, kurtogram
     static const char cmd[] = "kurtogram";
     signal_view sv;
     view_span sp;
-    if (dsp_signal(s, cmd, &rq->signal, &sv, e) != GS_OK ||
+    if (dsp_signal(s, cmd, &rq->signal, 0, &sv, e) != GS_OK ||
         view_pick_span(&sv, cmd, &rq->from, &rq->to, &sp, e) != GS_OK)
         return GS_ERR;
     kurtogram k;
@@ -205,6 +235,7 @@ int view_kurtogram_compute(gs_session *s, const kurtogram_request *rq, kurtogram
     memset(r, 0, sizeof *r);
     r->samples = sp.i1 - sp.i0;
     r->fs = sv.fs;
+    r->per_sample = sv.per_sample;
     r->nlevel = k.nlevel;
     r->best_level = k.best_level;
     r->fc = k.best_fc;
@@ -224,7 +255,7 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
     const analysis_request *a = &rq->a;
     signal_view sv;
     view_span sp;
-    if (dsp_signal(s, cmd, &a->signal, &sv, e) != GS_OK)
+    if (dsp_signal(s, cmd, &a->signal, 0, &sv, e) != GS_OK)
         return GS_ERR;
     spectrum_opts so;
     so.window = (window_kind)(a->window.given ? a->window.v : params_int(p, P_WINDOW));
@@ -261,8 +292,11 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
         r->nlevel = k.nlevel;
     } else if (rq->level.given) {
         return gs_fail(e, "%s: level= is the kurtogram's, for band=auto; a band was given", cmd);
-    } else if (view_band_parse(cmd, rq->band.v, band, e) != GS_OK) {
+    } else if (view_band_parse(cmd, rq->band.v, sv.per_sample, band, e) != GS_OK) {
         return GS_ERR;
+    } else if (sv.per_sample && !(band[0] >= 0 && band[0] < band[1] && band[1] <= 0.5)) {
+        return gs_fail(e, "%s: band '%g:%g' cycles/sample is not allowed: it needs 0 <= lo < hi <= 0.5 (no sampling "
+                       "rate: frequencies in cycles/sample)", cmd, band[0], band[1]);
     }
     int order = rq->order.given ? (int)rq->order.v : FILTER_ORDER_DEFAULT;
     double *env = rq->as.given ? malloc(n * sizeof *env) : NULL;
@@ -313,6 +347,7 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
     r->order = order;
     r->samples = n;
     r->fs = sv.fs;
+    r->per_sample = sv.per_sample;
     r->so = so;
     r->so.nfft = out.nfft;
     size_t best = 1;
@@ -341,14 +376,14 @@ int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate
 {
     static const char cmd[] = "integrate";
     signal_view sv;
-    if (dsp_signal(s, cmd, &rq->signal, &sv, e) != GS_OK)
+    if (dsp_signal(s, cmd, &rq->signal, 1, &sv, e) != GS_OK)
         return GS_ERR;
     double k = accel_factor(sv.unit);
     if (k == 0)
         return gs_fail(e, "%s: '%s' is in '%s', not an acceleration: it needs g or m/s^2 (import unit= says "
                        "what a record is in)", cmd, sv.name, sv.unit[0] ? sv.unit : "no unit");
     double band[2] = {ISO_VELOCITY_LO, ISO_VELOCITY_HI};
-    if (rq->band.given && view_band_parse(cmd, rq->band.v, band, e) != GS_OK)
+    if (rq->band.given && view_band_parse(cmd, rq->band.v, 0, band, e) != GS_OK)
         return GS_ERR;
     int times = rq->to.given && rq->to.v == INTEGRATE_TO_DISPLACEMENT ? 2 : 1;
     double *y = malloc(sv.n * sizeof *y);
@@ -398,7 +433,7 @@ int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_re
     static const char cmd[] = "cepstrum";
     signal_view sv;
     view_span sp;
-    if (dsp_signal(s, cmd, &rq->signal, &sv, e) != GS_OK ||
+    if (dsp_signal(s, cmd, &rq->signal, 0, &sv, e) != GS_OK ||
         view_pick_span(&sv, cmd, &rq->from, &rq->to, &sp, e) != GS_OK)
         return GS_ERR;
     spectrum c;
@@ -414,6 +449,7 @@ int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_re
     memset(r, 0, sizeof *r);
     r->samples = sp.i1 - sp.i0;
     r->fs = sv.fs;
+    r->per_sample = sv.per_sample;
     /* the strongest rahmonic past the first millisecond, where the
      * cepstrum of the spectrum's overall shape (its low quefrencies) lies */
     size_t k0 = (size_t)ceil(1e-3 * sv.fs), best = k0;

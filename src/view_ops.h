@@ -167,8 +167,11 @@ int view_orderspectrum_compute(gs_session *s, const order_request *rq, order_res
 
 #define FILTER_ORDER_DEFAULT 4
 
-/* "LO:HI" (each "2000", "2kHz", "2000Hz") into Hz. */
-int view_band_parse(const char *cmd, const char *text, double band[2], gs_err *e);
+/* "LO:HI" (each "2000", "2kHz" or "2000Hz") into Hz; plain numbers in
+ * cycles/sample when per_sample.  A signal without a sampling rate is
+ * filtered, enveloped, kurtogrammed in cycles/sample (fs 1); integrate
+ * alone needs one. */
+int view_band_parse(const char *cmd, const char *text, int per_sample, double band[2], gs_err *e);
 
 /* A zero-phase Butterworth of the signal as a new signal of its set:
  * band=LO:HI (band-pass), low=F alone (high-pass above F), high=F alone
@@ -185,6 +188,7 @@ typedef struct filter_result {
     int order;                  /* design; the zero-phase filter's is twice it */
     size_t padlen, n;
     double fs;
+    int per_sample;             /* no sampling rate: the band in cycles/sample */
     char name[SIGSET_NAME_MAX], set[SIGSET_NAME_MAX], from[SIGSET_NAME_MAX];
 } filter_result;
 int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *r, gs_err *e);
@@ -205,6 +209,7 @@ typedef struct envelope_result {
     double kurt_level, kurtosis;
     size_t samples, strongest;  /* the bin of the largest value above DC */
     double fs;
+    int per_sample;
     spectrum_opts so;
     char as[SIGSET_NAME_MAX];
 } envelope_result;
@@ -219,6 +224,7 @@ typedef struct kurtogram_request {
 typedef struct kurtogram_result {
     size_t samples;
     double fs;
+    int per_sample;
     int nlevel;
     double best_level, fc, bw, kurtosis;
 } kurtogram_result;
@@ -250,8 +256,9 @@ typedef struct cepstrum_request {
     const char *command;
 } cepstrum_request;
 typedef struct cepstrum_result {
-    size_t samples, strongest;  /* the largest past 1 ms */
+    size_t samples, strongest;  /* the largest past 1 ms (2 samples without fs) */
     double fs;
+    int per_sample;
 } cepstrum_result;
 int view_cepstrum_compute(gs_session *s, const cepstrum_request *rq, cepstrum_result *r, gs_err *e);
 
