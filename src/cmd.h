@@ -154,5 +154,7 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
     cmd_rpmmap, cmd_ordermap, cmd_orderspectrum, cmd_import, cmd_plot, cmd_history, cmd_tui, cmd_drop;
 /* measured-record diagnosis (cmd_dsp.c) */
 extern const command_def cmd_filter, cmd_envelope, cmd_kurtogram, cmd_integrate, cmd_cepstrum;
+/* envelope's options, which an overlay reads its command line back with */
+extern const opt_def envelope_options[];
 
 #endif

@@ -749,6 +749,12 @@ int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum 
         if (analysis_options(ctx, "orderspectrum", orderspectrum_options, n, words, &rq, &rq.a.command, cmdline,
                              sizeof cmdline) == GS_OK)
             rc = view_orderspectrum_make(ctx->session, &rq, out, m, &r, &ctx->err);
+    } else if (k == SPECTRAL_ENVELOPE) {
+        envelope_request rq;
+        envelope_result r;
+        if (analysis_options(ctx, "envelope", envelope_options, n, words, &rq, &rq.a.command, cmdline,
+                             sizeof cmdline) == GS_OK)
+            rc = view_envelope_make(ctx->session, &rq, out, m, &r, &ctx->err);
     } else {
         cmd_fail(ctx, "plot: overlays of the %s are not made yet", w.name);
     }

@@ -105,7 +105,7 @@ const command_def cmd_filter = {
 
 /* ---- envelope ----------------------------------------------------------------- */
 
-static const opt_def envelope_options[] = {
+const opt_def envelope_options[] = {
     OPT_TEXT_(envelope_request, a.signal, "signal", NULL, "the signal parameter", "the signal (SET.NAME or NAME)"),
     OPT_TEXT_(envelope_request, band, "band", "auto", NULL, "LO:HI in Hz, or auto: the kurtogram's band"),
     OPT_INT_(envelope_request, order, "order", 1, FILTER_ORDER_MAX, GS_STR(FILTER_ORDER_DEFAULT), NULL, ORDER_HELP),

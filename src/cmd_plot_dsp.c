@@ -10,14 +10,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The envelope spectrum, or with signals=A,B each signal's, computed as
+ * the view was (band=auto: each its own kurtogram's band) */
 int plot_kind_envelope(plot_job *j)
 {
-    if (plot_open(j) != GS_OK)
-        return GS_ERR;
     const analysis_views *v = &j->ctx->session->views;
     char what[96];
-    snprintf(what, sizeof what, "envelope spectrum (band %.6g-%.6g Hz)", v->env_band[0], v->env_band[1]);
-    return plot_spectrum_like(j, j->m, &v->env, what, "frequency", "Hz", SPECTRAL_ENVELOPE);
+    if (j->rq->signals.given)
+        snprintf(what, sizeof what, "envelope spectrum");
+    else
+        snprintf(what, sizeof what, "envelope spectrum (band %.6g-%.6g %s)", v->env_band[0], v->env_band[1],
+                 freq_unit(j->m));
+    return plot_spectral_kind(j, SPECTRAL_ENVELOPE, what, "frequency", freq_unit(j->m));
 }
 
 /* ---- kurtogram ------------------------------------------------------------------- */

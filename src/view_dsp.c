@@ -248,13 +248,23 @@ int view_kurtogram_compute(gs_session *s, const kurtogram_request *rq, kurtogram
 
 /* ---- envelope ------------------------------------------------------------------ */
 
-int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_result *r, gs_err *e)
+/* The envelope spectrum of a request into *out and *m, nothing kept: the
+ * kurtogram into *k when band=auto and k is not NULL (*have_k says), the
+ * envelope into a new *env when as= is given and env is not NULL; the
+ * signal and span into *svo, *spo. */
+static int envelope_run(const gs_session *s, const envelope_request *rq, spectrum *out, view_meta *m,
+                        envelope_result *r, kurtogram *k, int *have_k, double **env, signal_view *svo,
+                        view_span *spo, gs_err *e)
 {
     static const char cmd[] = "envelope";
     const gs_params *p = &s->params;
     const analysis_request *a = &rq->a;
     signal_view sv;
     view_span sp;
+    if (have_k)
+        *have_k = 0;
+    if (env)
+        *env = NULL;
     if (dsp_signal(s, cmd, &a->signal, 0, &sv, e) != GS_OK)
         return GS_ERR;
     spectrum_opts so;
@@ -273,23 +283,23 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
     size_t n = sp.i1 - sp.i0;
     memset(r, 0, sizeof *r);
     double band[2];
-    kurtogram k;
-    int have_k = 0;
+    kurtogram kk;
+    int own_k = 0;
     if (!rq->band.given || !strcmp(rq->band.v, "auto")) {
-        if (kurtogram_of(cmd, &sv, &sp, &rq->level, &k, e) != GS_OK)
+        if (kurtogram_of(cmd, &sv, &sp, &rq->level, &kk, e) != GS_OK)
             return GS_ERR;
-        have_k = 1;
+        own_k = 1;
         /* a band at either end of 0 .. fs/2 reaches it exactly: no edge there */
-        band[0] = k.best_fc - k.best_bw / 2;
-        band[1] = k.best_fc + k.best_bw / 2;
+        band[0] = kk.best_fc - kk.best_bw / 2;
+        band[1] = kk.best_fc + kk.best_bw / 2;
         if (band[0] < 1e-9 * sv.fs)
             band[0] = 0;
         if (band[1] > sv.fs / 2 * (1 - 1e-12))
             band[1] = sv.fs / 2;
         r->auto_band = 1;
-        r->kurt_level = k.best_level;
-        r->kurtosis = k.best_k;
-        r->nlevel = k.nlevel;
+        r->kurt_level = kk.best_level;
+        r->kurtosis = kk.best_k;
+        r->nlevel = kk.nlevel;
     } else if (rq->level.given) {
         return gs_fail(e, "%s: level= is the kurtogram's, for band=auto; a band was given", cmd);
     } else if (view_band_parse(cmd, rq->band.v, sv.per_sample, band, e) != GS_OK) {
@@ -299,27 +309,72 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
                        "rate: frequencies in cycles/sample)", cmd, band[0], band[1]);
     }
     int order = rq->order.given ? (int)rq->order.v : FILTER_ORDER_DEFAULT;
-    double *env = rq->as.given ? malloc(n * sizeof *env) : NULL;
-    if (rq->as.given && !env) {
-        if (have_k)
-            kurtogram_free(&k);
-        return gs_fail(e, "%s: out of memory for %zu samples", cmd, n);
-    }
-    spectrum out;
+    double *ev = env && rq->as.given ? malloc(n * sizeof *ev) : NULL;
     gs_err de;
-    int rc = envelope_spectrum(sv.x + sp.i0, n, sv.fs, band, order, &so, &out, env, &de);
+    int rc = env && rq->as.given && !ev ? gs_fail(&de, "out of memory for %zu samples", n)
+             : envelope_spectrum(sv.x + sp.i0, n, sv.fs, band, order, &so, out, ev, &de);
     if (rc != GS_OK) {
-        free(env);
-        if (have_k)
-            kurtogram_free(&k);
+        free(ev);
+        if (own_k)
+            kurtogram_free(&kk);
         return gs_fail(e, "%s: %s", cmd, de.msg);
     }
+    if (own_k && k) {
+        *k = kk;
+        *have_k = 1;
+    } else if (own_k) {
+        kurtogram_free(&kk);
+    }
+    if (env)
+        *env = ev;
+    meta_of(s, m, &sv, &sp, a->command);
+    m->db = db;
+    m->ref = ref;
+    r->band[0] = band[0] > 0 ? band[0] : 0;
+    r->band[1] = band[1] < sv.fs / 2 ? band[1] : sv.fs / 2;
+    r->filtered = band[0] > 0 || band[1] < sv.fs / 2;
+    r->order = order;
+    r->samples = n;
+    r->fs = sv.fs;
+    r->per_sample = sv.per_sample;
+    r->so = so;
+    r->so.nfft = out->nfft;
+    size_t best = 1;
+    for (size_t i = 1; i < out->nbins; i++)
+        if (out->value[i] > out->value[best])
+            best = i;
+    r->strongest = best;
+    *svo = sv;
+    *spo = sp;
+    return GS_OK;
+}
+
+int view_envelope_make(const gs_session *s, const envelope_request *rq, spectrum *out, view_meta *m,
+                       envelope_result *r, gs_err *e)
+{
+    signal_view sv;
+    view_span sp;
+    return envelope_run(s, rq, out, m, r, NULL, NULL, NULL, &sv, &sp, e);
+}
+
+int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_result *r, gs_err *e)
+{
+    spectrum out;
+    view_meta m;
+    kurtogram k;
+    int have_k;
+    double *env;
+    signal_view sv;
+    view_span sp;
+    if (envelope_run(s, rq, &out, &m, r, &k, &have_k, &env, &sv, &sp, e) != GS_OK)
+        return GS_ERR;
     if (env) {
         char source[160];
-        snprintf(source, sizeof source, "envelope of %.40s band=%.6g:%.6g order=%d", sv.name, band[0], band[1],
-                 order);
+        snprintf(source, sizeof source, "envelope of %.40s band=%.6g:%.6g order=%d", sv.name, r->band[0],
+                 r->band[1], r->order);
         const char *set = sv.set ? sv.set->name : NULL;
-        if (session_signal_put(s, set, rq->as.v, sv.unit, env, n, sv.fs, sp.from, DOM_TIME, source, e) != GS_OK) {
+        if (session_signal_put(s, set, rq->as.v, sv.unit, env, r->samples, sv.fs, sp.from, DOM_TIME, source, e) !=
+            GS_OK) {
             free(env);
             spectrum_free(&out);
             if (have_k)
@@ -331,30 +386,14 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
     analysis_views *v = &s->views;
     spectrum_free(&v->env);
     v->env = out;
-    v->env_band[0] = band[0] > 0 ? band[0] : 0;
-    v->env_band[1] = band[1] < sv.fs / 2 ? band[1] : sv.fs / 2;
-    meta_of(s, &v->env_m, &sv, &sp, a->command);
-    v->env_m.db = db;
-    v->env_m.ref = ref;
+    v->env_band[0] = r->band[0];
+    v->env_band[1] = r->band[1];
+    v->env_m = m;
     views_spectral_made(v, SPECTRAL_ENVELOPE);
     if (have_k) {
-        kurtogram_keep(s, &k, &sv, &sp, a->command);
+        kurtogram_keep(s, &k, &sv, &sp, rq->a.command);
         kurtogram_free(&k);
     }
-    r->band[0] = v->env_band[0];
-    r->band[1] = v->env_band[1];
-    r->filtered = band[0] > 0 || band[1] < sv.fs / 2;
-    r->order = order;
-    r->samples = n;
-    r->fs = sv.fs;
-    r->per_sample = sv.per_sample;
-    r->so = so;
-    r->so.nfft = out.nfft;
-    size_t best = 1;
-    for (size_t i = 1; i < out.nbins; i++)
-        if (out.value[i] > out.value[best])
-            best = i;
-    r->strongest = best;
     return GS_OK;
 }
 

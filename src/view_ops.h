@@ -219,6 +219,10 @@ typedef struct envelope_result {
     char as[SIGSET_NAME_MAX];
 } envelope_result;
 int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_result *r, gs_err *e);
+/* The same envelope spectrum into *out and *m, nothing kept and no signal
+ * made (as= ignored): an overlay of plot envelope signals=A,B. */
+int view_envelope_make(const gs_session *s, const envelope_request *rq, spectrum *out, view_meta *m,
+                       envelope_result *r, gs_err *e);
 
 typedef struct kurtogram_request {
     opt_text signal;

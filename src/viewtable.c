@@ -34,7 +34,7 @@ const view_kind view_kinds[] = {
      plot_kind_orderspectrum, Q_NONE, "signals", "the last order spectrum, against orders of the pinion shaft, or several "
      "signals' overlaid"},
     {"envelope", envelope_meta, &cmd_envelope, export_envelope, export_file_options, plot_kind_envelope, Q_FREQ,
-     NULL, "the last envelope spectrum, titled with its band"},
+     "signals", "the last envelope spectrum, titled with its band, or several signals' overlaid"},
     {"kurtogram", kurtogram_meta, &cmd_kurtogram, export_kurtogram, export_file_options, plot_kind_kurtogram,
      Q_FREQ, NULL, "the last kurtogram: level x frequency, colour the spectral kurtosis, the chosen band marked"},
     {"cepstrum", cepstrum_meta, &cmd_cepstrum, export_cepstrum, export_file_options, plot_kind_cepstrum, Q_TIME,
