@@ -156,5 +156,9 @@ extern const command_def cmd_help, cmd_set, cmd_show, cmd_reset, cmd_load,
 extern const command_def cmd_filter, cmd_envelope, cmd_kurtogram, cmd_integrate, cmd_cepstrum;
 /* envelope's options, which an overlay reads its command line back with */
 extern const opt_def envelope_options[];
+/* measured-record diagnosis (cmd_diag.c) */
+extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
+int export_indicators(gs_ctx *ctx, int argc, lex_word *argv);
+extern const opt_def indicators_options[];   /* indicators' and export indicators' */
 
 #endif
