@@ -132,7 +132,7 @@ const opt_def indicators_options[] = {
 
 static void write_table(FILE *f, const indicators_table *t, const char *sep, int pad)
 {
-    int w0 = 9, w[INDICATOR_SIGNALS_MAX];
+    int w0 = 13, w[INDICATOR_SIGNALS_MAX];   /* "iso_velocity" and a space */
     for (int i = 0; i < t->ncols; i++) {
         w[i] = (int)strlen(t->name[i]);
         if (w[i] < 12)

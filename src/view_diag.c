@@ -3,6 +3,7 @@
  * order from the options and the signal's set, calls the numerics
  * (bearing.h, tacho.h, tsa.h, indicators.h) and puts what it derives into
  * the set.  Never prints. */
+#include "dsp.h"
 #include "view_ops.h"
 
 #include <math.h>
@@ -291,6 +292,7 @@ int view_tsa_compute(gs_session *s, const tsa_request *rq, tsa_op_result *r, gs_
 
 const char *const indicator_names[INDICATOR_ROWS] = {
     "rms", "peak", "crest", "kurtosis", "skewness", "fm0", "fm4", "m6a", "m8a", "na4", "nb4", "er", "ser",
+    "iso_velocity",
 };
 
 int view_indicators_compute(const gs_session *s, const indicators_request *rq, indicators_table *out,
@@ -334,6 +336,13 @@ int view_indicators_compute(const gs_session *s, const indicators_request *rq, i
             return gs_fail(e, "indicators: '%s': %s", v->name, se.msg);
         double row[5] = {st.rms, st.peak, st.crest, st.kurtosis, st.skewness};
         memcpy(out->v[i], row, sizeof row);
+        /* ISO 10816/20816: the rms velocity in 10-1000 Hz, mm/s, of an
+         * acceleration sampled in time above 2 kHz (dsp.h); else none */
+        double acc = view_accel_factor(v->unit), iso;
+        gs_err ie;
+        if (acc > 0 && v->domain == DOM_TIME && !v->per_sample &&
+            iso_velocity_rms(v->x, v->n, v->fs, acc, &iso, &ie) == GS_OK)
+            out->v[i][INDICATOR_ROWS - 1] = iso;
         /* the gear metrics need a TSA: an angle-domain signal of one
          * revolution is one; otherwise one is made, when a speed and a mesh
          * order are known */

@@ -399,8 +399,7 @@ int view_envelope_compute(gs_session *s, const envelope_request *rq, envelope_re
 
 /* ---- integrate ------------------------------------------------------------------ */
 
-/* m/s^2 per unit of an acceleration signal, or 0 when it is none. */
-static double accel_factor(const char *unit)
+double view_accel_factor(const char *unit)
 {
     if (!strcmp(unit, "g"))
         return STANDARD_GRAVITY;
@@ -417,7 +416,7 @@ int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate
     signal_view sv;
     if (dsp_signal(s, cmd, &rq->signal, 1, &sv, e) != GS_OK)
         return GS_ERR;
-    double k = accel_factor(sv.unit);
+    double k = view_accel_factor(sv.unit);
     if (k == 0)
         return gs_fail(e, "%s: '%s' is in '%s', not an acceleration: it needs g or m/s^2 (import unit= says "
                        "what a record is in)", cmd, sv.name, sv.unit[0] ? sv.unit : "no unit");

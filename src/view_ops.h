@@ -258,6 +258,10 @@ typedef struct integrate_result {
 } integrate_result;
 int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate_result *r, gs_err *e);
 
+/* m/s^2 per unit of an acceleration ("g", "m/s^2", "mm/s^2"), 0 for any
+ * other unit (integrate's, and the iso_velocity indicator's test). */
+double view_accel_factor(const char *unit);
+
 /* The real cepstrum (views.cep, spectral_last = SPECTRAL_CEPSTRUM). */
 typedef struct cepstrum_request {
     opt_text signal;
@@ -327,8 +331,8 @@ typedef struct tsa_op_result {
 int view_tsa_compute(gs_session *s, const tsa_request *rq, tsa_op_result *r, gs_err *e);
 
 #define INDICATOR_SIGNALS_MAX 16
-#define INDICATOR_ROWS 13
-extern const char *const indicator_names[INDICATOR_ROWS];   /* rms peak crest ... ser */
+#define INDICATOR_ROWS 14
+extern const char *const indicator_names[INDICATOR_ROWS];   /* rms peak crest ... ser iso_velocity */
 
 typedef struct indicators_request {
     opt_text signal;            /* LIST, comma separated */
