@@ -5,6 +5,7 @@
  * scaled. */
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
+#include "labels.h"
 #include "csv.h"
 #include "strutil.h"
 #include "view_ops.h"
@@ -275,7 +276,11 @@ static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
                 f, v->mach.bpfi * f, v->mach.bpfo * f, v->mach.bsf * f, v->mach.ftf * f,
                 w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
     }
-    fprintf(ctx->out, ", within %.3g %s\n", v->tol, tu);
+    if (v->mach.has_bearing)
+        fprintf(ctx->out, ", within %.3g %s (defect lines within %g %% for the elements' slip)\n", v->tol, tu,
+                100 * LABEL_BEARING_SLIP);
+    else
+        fprintf(ctx->out, ", within %.3g %s\n", v->tol, tu);
     return GS_OK;
 }
 

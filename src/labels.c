@@ -135,9 +135,9 @@ static void cands_hz(const lines *l, double f, double tol, cands *cs)
         if (l->defect[d] <= 0)
             continue;
         for (int h = 1; h <= HARM_MAX; h++) {
-            double fh = h * l->defect[d];
+            double fh = h * l->defect[d], bt = fmax(tol, LABEL_BEARING_SLIP * fh);
             multiple(base, sizeof base, h, defect_name[d]);
-            if (fabs(f - fh) <= tol)
+            if (fabs(f - fh) <= bt)
                 add(cs, fh, h, base);
             /* the cage and the ball spin are not modulated by the shaft
              * (a spall on a ball or cage is carried round by the cage,
@@ -146,7 +146,7 @@ static void cands_hz(const lines *l, double f, double tol, cands *cs)
                 continue;
             for (int q = 1; q <= SIDE_MAX; q++)
                 for (int sign = -1; sign <= 1; sign += 2)
-                    if (fabs(f - (fh + sign * q * l->fr[0])) <= tol) {
+                    if (fabs(f - (fh + sign * q * l->fr[0])) <= bt) {
                         multiple(side, sizeof side, q, l->fr_name[0]);
                         snprintf(name, sizeof name, "%s%c%s", base, sign > 0 ? '+' : '-', side);
                         add(cs, fh + sign * q * l->fr[0], h + q + 1, name);
@@ -173,7 +173,7 @@ static void cands_quefrency(const lines *l, double q, double tol, cands *cs)
         if (l->defect[d] <= 0)
             continue;
         for (int k = 1; k <= HARM_MAX; k++)
-            if (fabs(q - k / l->defect[d]) <= tol) {
+            if (fabs(q - k / l->defect[d]) <= fmax(tol, LABEL_BEARING_SLIP * k / l->defect[d])) {
                 snprintf(what, sizeof what, "T(%s)", defect_name[d]);
                 multiple(name, sizeof name, k, what);
                 add(cs, k / l->defect[d], k, name);

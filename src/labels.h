@@ -16,6 +16,14 @@
 #include "analysis.h"
 #include "sigset.h"
 
+/* A bearing's defect lines are not where its kinematics put them: the
+ * rolling elements slip, by 1-2 % (Randall and Antoni 2011, "Rolling
+ * element bearing diagnostics -- a tutorial", MSSP 25, section 2.1), and a
+ * record's nominal speed is itself a rounded figure.  A defect line is
+ * therefore matched within 1 % of its frequency, or the bin when that is
+ * wider; shaft and mesh lines, which do not slip, within the bin. */
+#define LABEL_BEARING_SLIP 0.01
+
 typedef enum label_domain { LABEL_HZ, LABEL_ORDER, LABEL_QUEFRENCY } label_domain;
 
 /* shaft_hz: the reference (input) shaft's speed in Hz; tol in the

@@ -93,7 +93,10 @@ static void test_labels(void)
         {5 * 5.4152 * fr, "5BPFI"}, {5.4152 * fr + fr, "BPFI+fr"}, {5.4152 * fr - 2 * fr, "BPFI-2fr"},
         {2 * 5.4152 * fr + 3 * fr, "2BPFI+3fr"}, {3.5848 * fr, "BPFO"}, {3.5848 * fr - fr, "BPFO-fr"},
         {4.7135 / 2 * fr, "BSF"}, {4.7135 * fr, "2BSF"}, {0.39828 * fr, "FTF"},
-        {7.77 * fr, ""}, {6 * fr, ""},
+        {7.6 * fr, ""}, {6 * fr, ""},
+        /* a defect line is matched within 1 % (the elements' slip, labels.h): CWRU's 161.7 Hz line,
+         * 0.3 % below BPFI at the nominal 1797 rpm, is BPFI; one 1.5 % off is nothing */
+        {0.997 * 5.4152 * fr, "BPFI"}, {1.015 * 5.4152 * fr, ""},
     };
     char what[128];
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
