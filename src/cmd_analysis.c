@@ -5,6 +5,7 @@
  * scaled. */
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
+#include "labels.h"
 #include "csv.h"
 #include "strutil.h"
 #include "view_ops.h"
@@ -275,7 +276,11 @@ static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
                 f, v->mach.bpfi * f, v->mach.bpfo * f, v->mach.bsf * f, v->mach.ftf * f,
                 w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
     }
-    fprintf(ctx->out, ", within %.3g %s\n", v->tol, tu);
+    if (v->mach.has_bearing)
+        fprintf(ctx->out, ", within %.3g %s (defect lines within %g %% for the elements' slip)\n", v->tol, tu,
+                100 * LABEL_BEARING_SLIP);
+    else
+        fprintf(ctx->out, ", within %.3g %s\n", v->tol, tu);
     return GS_OK;
 }
 
@@ -680,6 +685,38 @@ int export_ordermap(gs_ctx *ctx, int argc, lex_word *argv)
                       "order");
 }
 
+/* ---- the views of measured-record diagnosis (cmd_dsp.c computes them) ----------- */
+
+int export_envelope(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    return export_spectrum_like(ctx, argc, argv, "envelope", &v->env_m, &v->env, "freq", "Hz");
+}
+
+int export_cepstrum(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    return export_spectrum_like(ctx, argc, argv, "cepstrum", &v->cep_m, &v->cep, "quefrency", "s");
+}
+
+/* one row per band cell: the level, the cell's centre, the band's kurtosis */
+int export_kurtogram(gs_ctx *ctx, int argc, lex_word *argv)
+{
+    const analysis_views *v = &ctx->session->views;
+    const tf_map *k = &v->kurt;
+    csv_doc d;
+    const char *path;
+    if (view_begin(ctx, "kurtogram", &v->kurt_m, argc, argv, &d, &path) != GS_OK)
+        return GS_ERR;
+    fprintf(d.f, "# highest: kurtosis %.9g, band centre %.9g Hz, width %.9g Hz\n", v->kurt_best[2], v->kurt_best[0],
+            v->kurt_best[1]);
+    fprintf(d.f, "level,freq [Hz],kurtosis\n");
+    for (size_t i = 0; i < k->nx; i++)
+        for (size_t j = 0; j < k->ny; j++)
+            fprintf(d.f, "%.6g,%.12g,%.9g\n", k->x[i], k->y[j], k->v[i * k->ny + j]);
+    return view_commit(ctx, &d, path, k->nx * k->ny, "kurtogram");
+}
+
 /* ---- overlays -------------------------------------------------------------------- */
 
 int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum *out, view_meta *m)
@@ -717,6 +754,12 @@ int spectral_overlay(gs_ctx *ctx, spectral_kind k, const char *signal, spectrum 
         if (analysis_options(ctx, "orderspectrum", orderspectrum_options, n, words, &rq, &rq.a.command, cmdline,
                              sizeof cmdline) == GS_OK)
             rc = view_orderspectrum_make(ctx->session, &rq, out, m, &r, &ctx->err);
+    } else if (k == SPECTRAL_ENVELOPE) {
+        envelope_request rq;
+        envelope_result r;
+        if (analysis_options(ctx, "envelope", envelope_options, n, words, &rq, &rq.a.command, cmdline,
+                             sizeof cmdline) == GS_OK)
+            rc = view_envelope_make(ctx->session, &rq, out, m, &r, &ctx->err);
     } else {
         cmd_fail(ctx, "plot: overlays of the %s are not made yet", w.name);
     }
