@@ -111,7 +111,7 @@ static void round_trip(double fs, size_t n)
     make_signal(b, n, fs, 2);
     for (size_t k = 0; k < n; k++)
         b[k] *= 0.01;       /* a second channel of another size: one full scale for both */
-    export_col cols[2] = {{"ay1", "m/s^2", a, n, fs, 0}, {"dte1", "um", b, n, fs, 0}};
+    export_col cols[2] = {{"ay1", "m/s^2", a, n, fs, 0, 0}, {"dte1", "um", b, n, fs, 0, 0}};
     static const struct {
         export_format f;
         const char *ext;
@@ -427,7 +427,7 @@ static void mat_versions(void)
         sigset_free(&s);
     }
     double y[4] = {1, 2, 3, 4};
-    export_col col = {"y", "", y, 4, 10, 0};
+    export_col col = {"y", "", y, 4, 10, 0, 0};
     for (int f = EXPORT_MAT; f <= EXPORT_MAT73; f++) {
         export_spec sp = {(export_format)f, tmp_path("again.mat"), 0, &col, 1, "# gearscope test export\n"};
         gs_err e = {""};

@@ -136,7 +136,7 @@ void test_import_bad(void)
     double x[1000];
     for (int k = 0; k < 1000; k++)
         x[k] = sin(0.01 * k);
-    export_col c = {"x", "g", x, 1000, 8000, 0};
+    export_col c = {"x", "g", x, 1000, 8000, 0, 0};
     p = tmp_path("full.wav");
     export_spec sp = {EXPORT_WAV, p, 1, &c, 1, NULL};
     gs_err e;
@@ -183,7 +183,7 @@ void test_import_bad(void)
     export_spec s3 = {EXPORT_WAV, tmp_path("full.wav"), 0, &c, 1, NULL};
     rc = export_write(&s3, NULL, &e);
     check_int(rc, GS_OK, "export: a gearscope WAV is replaced by a WAV");
-    export_col c12 = {"x", "g", x, 1000, 12345.5, 0};
+    export_col c12 = {"x", "g", x, 1000, 12345.5, 0, 0};
     export_spec s4 = {EXPORT_WAV, tmp_path("frac.wav"), 0, &c12, 1, NULL};
     rc = export_write(&s4, NULL, &e);
     check_str(e.msg, "wav stores a whole number of samples per second; fs = 12345.5 Hz cannot be written (export as "
