@@ -265,16 +265,18 @@ static int do_peaks(gs_ctx *ctx, int argc, lex_word *argv)
     const char *tu = w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : w.axis_unit;
     if (w.kind == SPECTRAL_ORDERSPECTRUM)
         fprintf(ctx->out, "labels in orders of the reference shaft");
+    else if (sm->per_sample)
+        fprintf(ctx->out, "labels at %.9g samples per revolution", 1 / v->shaft_hz);
     else
         fprintf(ctx->out, "labels at %.6g rpm", sm->rpm_mean);
     if (v->mach.has_gears)
         fprintf(ctx->out, ": fr1 %.6g, fr2 %.6g, fr3 %.6g, fm1 %.6g, fm2 %.6g %s", v->kin.fr[0], v->kin.fr[1],
-                v->kin.fr[2], v->kin.fm[0], v->kin.fm[1], w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
+                v->kin.fr[2], v->kin.fm[0], v->kin.fm[1], w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : tu);
     if (v->mach.has_bearing) {
         double f = w.kind == SPECTRAL_ORDERSPECTRUM ? 1 : v->shaft_hz;
         fprintf(ctx->out, "%s fr %.6g, BPFI %.6g, BPFO %.6g, BSF %.6g, FTF %.6g %s", v->mach.has_gears ? ";" : ":",
                 f, v->mach.bpfi * f, v->mach.bpfo * f, v->mach.bsf * f, v->mach.ftf * f,
-                w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : "Hz");
+                w.kind == SPECTRAL_ORDERSPECTRUM ? "orders" : tu);
     }
     if (v->mach.has_bearing)
         fprintf(ctx->out, ", within %.3g %s (defect lines within %g %% for the elements' slip)\n", v->tol, tu,

@@ -12,6 +12,7 @@ typedef struct import_options {
     opt_text file, as;
     opt_num fs;
     opt_text columns, rpm, unit, sensitivity;
+    opt_num spr;
     machine_request mach;       /* the record's machine (view_diag.c) */
 } import_options;
 
@@ -23,6 +24,8 @@ static const opt_def import_option_table[] = {
                   "the sampling rate"),
     OPT_TEXT_(import_options, columns, "columns", NULL, "all", "the columns kept, as a list"),
     OPT_TEXT_(import_options, rpm, "rpm", NULL, "none", "a constant speed, or a scalar's name"),
+    OPT_POSITIVE_(import_options, spr, "spr", "", NULL, "none",
+                  "samples per revolution of the shaft: the speed of a record without a sampling rate"),
     OPT_TEXT_(import_options, unit, "unit", NULL, "the file's, else none", "declare, or convert to"),
     OPT_TEXT_(import_options, sensitivity, "sensitivity", NULL, "none", "V per unit: 100mV/g"),
     /* the machine its peaks are labelled from: a bearing, gears, both or none */
@@ -67,6 +70,7 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
     rq.opt.fs = o.fs.given ? o.fs.v : 0;
     rq.opt.columns = o.columns.given ? o.columns.v : NULL;
     rq.opt.rpm = o.rpm.given ? o.rpm.v : NULL;
+    rq.opt.spr = o.spr.given ? o.spr.v : 0;
     rq.opt.unit = o.unit.given ? o.unit.v : NULL;
     rq.opt.sensitivity = o.sensitivity.given ? o.sensitivity.v : NULL;
     rq.opt.as = o.as.given ? o.as.v : NULL;
@@ -101,7 +105,7 @@ static int do_import(gs_ctx *ctx, int argc, lex_word *argv)
         snprintf(unit, sizeof unit, "unit %s", c0->unit);
     else
         snprintf(unit, sizeof unit, "no unit");
-    if (set->speed == SPEED_CONST)
+    if (set->speed == SPEED_CONST || set->speed == SPEED_SPR)
         snprintf(speed, sizeof speed, "speed %s", set->speed_source);
     else
         snprintf(speed, sizeof speed, "no speed");

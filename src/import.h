@@ -69,6 +69,7 @@ typedef struct import_opts {
     const char *unit;           /* the unit wanted: declares it where the file has none, else converts */
     const char *sensitivity;    /* "100mV/g": a voltage record divided into the sensor's unit */
     const char *rpm;            /* a constant speed ("1797", "30Hz") or a scalar's name ("X105RPM") */
+    double spr;                 /* > 0: the reference shaft's samples per revolution (no rate needed) */
     const char *as;             /* the set's name; NULL: from the file's base name */
 } import_opts;
 

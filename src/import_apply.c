@@ -153,6 +153,10 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
     char src[128] = "";
     if (o->rpm && speed_plan(set, info, o->rpm, &rpm, src, sizeof src, e) != GS_OK)
         return GS_ERR;
+    if (o->spr && o->rpm)
+        return gs_fail(e, "give rpm= or spr=, not both (spr= is the speed of a record without a sampling rate)");
+    if (o->spr < 0 || !isfinite(o->spr))
+        return gs_fail(e, "spr must be a positive number of samples per revolution, got %g", o->spr);
     if (o->fs < 0 || !isfinite(o->fs))
         return gs_fail(e, "fs must be a positive rate, got %g Hz", o->fs);
     /* a time column is data: fs= may not contradict it */
@@ -185,6 +189,10 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
         set->speed = SPEED_CONST;
         set->rpm_const = rpm;
         str_copy(set->speed_source, src, sizeof set->speed_source);
+    } else if (o->spr > 0) {
+        set->speed = SPEED_SPR;
+        set->spr_const = o->spr;
+        snprintf(set->speed_source, sizeof set->speed_source, "spr=%.9g samples per revolution", o->spr);
     }
     return GS_OK;
 }

@@ -55,7 +55,8 @@ typedef struct machine {
 typedef enum speed_kind {
     SPEED_NONE,             /* no speed known: no orders, no labels */
     SPEED_CONST,            /* rpm_const */
-    SPEED_SIGNAL            /* the column named `speed` (rpm, as long as the signals it serves) */
+    SPEED_SIGNAL,           /* the column named `speed` (rpm, as long as the signals it serves) */
+    SPEED_SPR               /* spr_const samples per revolution (a record without a sampling rate) */
 } speed_kind;
 
 typedef struct gs_sigset {
@@ -69,6 +70,7 @@ typedef struct gs_sigset {
     sig_column col[SIGSET_COLS_MAX];
     speed_kind speed;
     double rpm_const;       /* rpm when speed == SPEED_CONST */
+    double spr_const;       /* samples per revolution of the reference shaft when SPEED_SPR */
     char speed_col[SIGSET_NAME_MAX];    /* the speed column's name when SPEED_SIGNAL */
     char speed_source[128]; /* "run's rpm1", "rpm=1797 (X105RPM)", "tacho of ch4 ppr=1" */
     machine mach;

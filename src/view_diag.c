@@ -186,6 +186,11 @@ static int speed_of(const char *cmd, const signal_view *sv, const tsa_opts *o, d
         snprintf(what, n, "spr=%.9g samples per revolution", o->spr.v);
         return GS_OK;
     }
+    if (sv->spr_const > 0) {
+        *sc = ratio / sv->spr_const;
+        snprintf(what, n, "the set's %s", sv->set ? sv->set->speed_source : "spr");
+        return GS_OK;
+    }
     if (sv->per_sample)
         return gs_fail(e, "%s: '%s' has no sampling rate: give spr= (samples per revolution of the shaft)",
                        cmd, sv->name);

@@ -235,8 +235,16 @@ int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, 
     } else if (!mach.has_gears && !mach.has_bearing) {
         snprintf(r->note, sizeof r->note, "set '%s' has no machine (no gears, no bearing): the peaks are "
                  "unlabelled (import with bpfi= ... or teeth=, or set the bearing before import)", set->name);
+    } else if (sm->per_sample && dom != LABEL_ORDER && set->speed == SPEED_SPR) {
+        /* no rate, but the shaft's period in samples: the labels in cycles/sample */
+        shaft = 1 / set->spr_const;
+        if (mach.has_gears)
+            kinematics_at(60 * shaft, mach.z[0], mach.z[1], mach.z[2], mach.z[3], &kin);
+        peaks_label_machine(pk, count, &mach, shaft, tol, dom);
+        labelled = 1;
     } else if (sm->per_sample && dom != LABEL_ORDER) {
-        snprintf(r->note, sizeof r->note, "no sampling rate: the peaks are unlabelled");
+        snprintf(r->note, sizeof r->note, "no sampling rate: the peaks are unlabelled (import spr= gives the "
+                 "shaft's period in samples)");
     } else if (dom != LABEL_ORDER && sm->rpm_mean <= 0) {
         snprintf(r->note, sizeof r->note, "'%s' has no speed: the peaks are unlabelled (import rpm= gives one)",
                  sm->signal);

@@ -28,6 +28,7 @@ typedef struct signal_view {
     double t0;
     sig_domain domain;          /* DOM_ANGLE: fs per revolution, t0 in rev */
     double rpm_const;           /* the set's constant speed, rpm, or 0 */
+    double spr_const;           /* its samples per revolution (a record without a rate), or 0 */
     int from_run;
     const gs_sigset *set;       /* the set it belongs to */
     unsigned serial;            /* of its samples (a view names it: view_current) */

@@ -64,6 +64,8 @@ static int find_in_set(const gs_sigset *set, const char *name, signal_view *out)
     out->serial = c->serial;
     if (set->speed == SPEED_CONST)
         out->rpm_const = set->rpm_const;
+    if (set->speed == SPEED_SPR)
+        out->spr_const = set->spr_const;
     /* a speed signal serves the signals of its own length and sampling */
     if (speed && c->domain == DOM_TIME) {
         const sig_column *sc = sigset_find_const(set, set->speed_col);
