@@ -42,6 +42,7 @@ $(B) $(B)/unit:
 # threads (OMP_NUM_THREADS; glibc's own, no other package), so every
 # program linking the library links with -pthread.
 $(B)/analysis.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -pthread
+$(B)/workpool.o: CFLAGS += -pthread
 LDLIBS   += -pthread
 
 $(B)/libgearscope.a: $(LIB_OBJ)

@@ -3,7 +3,7 @@
  * Speed: the Makefile builds this file with -O3 -fno-math-errno
  * -fno-trapping-math (so that the loops below, sqrt and the clamps
  * included, vectorise; no -ffast-math).  The analyses share their work
- * among analysis_threads() threads (below), and only independent outputs:
+ * among analysis_threads() threads (workpool.c), and only independent outputs:
  * STFT and map frames, Welch segment transforms (each into its own row, the
  * rows added afterwards in segment order), angle samples and decimation
  * outputs.  No sum is split between threads, so the results are the same,
@@ -11,6 +11,7 @@
  * hot loops runs, below). */
 #define _GNU_SOURCE             /* sched_getaffinity */
 #include "analysis.h"
+#include "workpool.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -66,239 +67,6 @@
 typedef double vd __attribute__((vector_size(VW * 8), aligned(8), may_alias));
 #define LDV(p) (*(const vd *)(p))
 #endif
-
-/* ---- threads ------------------------------------------------------------ */
-
-/* Work (samples transformed or output taps) below which a call stays on
- * one thread: waking the others would cost more than it saves. */
-#define PARALLEL_MIN_WORK 65536
-#define THREADS_MAX 64
-
-/* OMP_NUM_THREADS when it is set to a positive number (the first of a
- * list), else the CPUs this process may run on; read once. */
-int analysis_threads(void)
-{
-    static int count;
-    if (count)
-        return count;
-    long n = 0;
-    const char *env = getenv("OMP_NUM_THREADS");
-    if (env) {
-        char *end;
-        n = strtol(env, &end, 10);
-        if (end == env || n < 1)
-            n = 0;
-    }
-#ifdef __linux__
-    cpu_set_t set;
-    if (!n && sched_getaffinity(0, sizeof set, &set) == 0)
-        n = CPU_COUNT(&set);
-#endif
-    if (!n)
-        n = sysconf(_SC_NPROCESSORS_ONLN);
-    count = n < 1 ? 1 : n > THREADS_MAX ? THREADS_MAX : (int)n;
-    return count;
-}
-
-/* A pool of workers (started at the first call that wants them, kept until
- * analysis_cleanup) that share a job's items with the calling thread:
- * runs of items are claimed by whoever comes first, by an atomic counter,
- * and the items are independent, so who computes which changes nothing.
- * A job waits only for the workers that joined it, not for those that had
- * no CPU to wake up on: on a busy machine a job falls back to the calling
- * thread's speed instead of waiting a scheduler slice for every job (a
- * fork-join team, OpenMP's, waits for all its threads at every join: with
- * two CPU-bound processes beside it on a 2-CPU VM, a 0.6 ms STFT took
- * 12 ms and a 0.45 ms spectrum 24 ms; this pool, 0.6 and 0.45).  Worker
- * w (0 the calling thread) uses the buffers of index w. */
-typedef void (*job_fn)(void *ctx, size_t item, int worker);
-
-static struct {
-    pthread_mutex_t mu;
-    pthread_cond_t wake, done;
-    int started;                /* workers 1 .. started run */
-    pthread_t tid[THREADS_MAX];
-    unsigned long gen;          /* the job's number */
-    int open;                   /* the job takes workers */
-    int width;                  /* workers below it may join */
-    atomic_int active;          /* workers in the job (changed under mu) */
-    int stop;
-    job_fn fn;
-    void *ctx;
-    size_t items;
-    atomic_size_t next;         /* the next item to claim */
-    atomic_ulong posted;        /* gen, for the workers spinning */
-    int forked_handler;
-} pool = {.mu = PTHREAD_MUTEX_INITIALIZER, .wake = PTHREAD_COND_INITIALIZER,
-          .done = PTHREAD_COND_INITIALIZER};
-
-/* Claim and run items until none is left: runs of consecutive items, each
- * a 2 width-th of what remains (so that each thread works along the
- * arrays, and the last items still balance). */
-static void pool_items(job_fn fn, void *ctx, size_t items, int width, int worker)
-{
-    size_t cur = atomic_load_explicit(&pool.next, memory_order_relaxed);
-    while (cur < items) {
-        size_t take = (items - cur) / (2 * (size_t)width);
-        take = take < 1 ? 1 : take;
-        if (!atomic_compare_exchange_weak_explicit(&pool.next, &cur, cur + take, memory_order_relaxed,
-                                                   memory_order_relaxed))
-            continue;           /* cur is the counter's value now */
-        for (size_t i = cur; i < cur + take; i++)
-            fn(ctx, i, worker);
-        cur = atomic_load_explicit(&pool.next, memory_order_relaxed);
-    }
-}
-
-/* How long a worker stays awake after a job, watching for the next: an
- * analysis is often several jobs in a row, and waking a sleeping thread
- * costs tens of microseconds. */
-#define SPIN_NS 300000L
-
-static void cpu_relax(void)
-{
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-}
-
-static long now_ns(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (long)t.tv_sec * 1000000000L + t.tv_nsec;
-}
-
-static void spin_for_job(unsigned long seen)
-{
-    const long until = now_ns() + SPIN_NS;
-    do {
-        for (int k = 0; k < 64; k++) {
-            if (atomic_load_explicit(&pool.posted, memory_order_relaxed) != seen)
-                return;
-            cpu_relax();
-        }
-    } while (now_ns() < until);
-}
-
-static void *pool_worker(void *arg)
-{
-    const int id = (int)(intptr_t)arg;
-    unsigned long seen = 0;
-    pthread_mutex_lock(&pool.mu);
-    for (;;) {
-        if (!pool.stop && !(pool.open && pool.gen != seen && id < pool.width)) {
-            pthread_mutex_unlock(&pool.mu);
-            spin_for_job(seen);
-            pthread_mutex_lock(&pool.mu);
-        }
-        while (!pool.stop && !(pool.open && pool.gen != seen && id < pool.width))
-            pthread_cond_wait(&pool.wake, &pool.mu);
-        if (pool.stop)
-            break;
-        seen = pool.gen;
-        atomic_fetch_add_explicit(&pool.active, 1, memory_order_relaxed);
-        job_fn fn = pool.fn;
-        void *ctx = pool.ctx;
-        size_t items = pool.items;
-        int width = pool.width;
-        pthread_mutex_unlock(&pool.mu);
-        pool_items(fn, ctx, items, width, id);
-        pthread_mutex_lock(&pool.mu);
-        if (atomic_fetch_sub_explicit(&pool.active, 1, memory_order_release) == 1)
-            pthread_cond_signal(&pool.done);
-    }
-    pthread_mutex_unlock(&pool.mu);
-    return NULL;
-}
-
-/* In a child of fork() only the forking thread exists. */
-static void pool_after_fork(void)
-{
-    pthread_mutex_init(&pool.mu, NULL);
-    pthread_cond_init(&pool.wake, NULL);
-    pthread_cond_init(&pool.done, NULL);
-    pool.started = pool.open = pool.stop = 0;
-    atomic_store(&pool.active, 0);
-}
-
-/* Workers 1 .. nt-1, started if need be (with every signal blocked: the
- * program's handlers run on its own threads); the count running. */
-static int pool_start(int nt)
-{
-    if (!pool.forked_handler) {
-        pthread_atfork(NULL, NULL, pool_after_fork);
-        pool.forked_handler = 1;
-    }
-    if (pool.started >= nt - 1)
-        return pool.started;
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
-    while (pool.started < nt - 1) {
-        const int id = pool.started + 1;
-        if (pthread_create(&pool.tid[id], NULL, pool_worker, (void *)(intptr_t)id) != 0)
-            break;
-        pool.started = id;
-    }
-    pthread_sigmask(SIG_SETMASK, &old, NULL);
-    return pool.started;
-}
-
-/* fn(ctx, i, worker) for every item i < items, on up to nt threads. */
-static void run_job(int nt, size_t items, job_fn fn, void *ctx)
-{
-    if (nt < 2 || items < 2 || pool_start(nt) < 1) {
-        for (size_t i = 0; i < items; i++)
-            fn(ctx, i, 0);
-        return;
-    }
-    pthread_mutex_lock(&pool.mu);
-    pool.fn = fn;
-    pool.ctx = ctx;
-    pool.items = items;
-    atomic_store_explicit(&pool.next, 0, memory_order_relaxed);
-    pool.width = nt;
-    pool.gen++;
-    pool.open = 1;
-    atomic_store_explicit(&pool.posted, pool.gen, memory_order_relaxed);
-    pthread_cond_broadcast(&pool.wake);
-    pthread_mutex_unlock(&pool.mu);
-    pool_items(fn, ctx, items, nt, 0);
-    pthread_mutex_lock(&pool.mu);
-    pool.open = 0;              /* no one joins now: active only falls */
-    if (atomic_load_explicit(&pool.active, memory_order_acquire) > 0) {
-        /* the last workers are about to finish: wait on the CPU first, so
-         * as not to give it away (to another process) and wait for it */
-        pthread_mutex_unlock(&pool.mu);
-        const long until = now_ns() + SPIN_NS;
-        while (atomic_load_explicit(&pool.active, memory_order_acquire) > 0 && now_ns() < until)
-            for (int k = 0; k < 64; k++)
-                cpu_relax();
-        pthread_mutex_lock(&pool.mu);
-    }
-    while (atomic_load_explicit(&pool.active, memory_order_relaxed) > 0)
-        pthread_cond_wait(&pool.done, &pool.mu);
-    pthread_mutex_unlock(&pool.mu);
-}
-
-static void pool_stop(void)
-{
-    pthread_mutex_lock(&pool.mu);
-    pool.stop = 1;
-    pthread_cond_broadcast(&pool.wake);
-    pthread_mutex_unlock(&pool.mu);
-    for (int id = 1; id <= pool.started; id++)
-        pthread_join(pool.tid[id], NULL);
-    pool.started = 0;
-    pool.stop = 0;
-}
-
-/* The threads for `work` units (samples transformed, taps applied). */
-static int threads_for(size_t work)
-{
-    return work >= PARALLEL_MIN_WORK ? analysis_threads() : 1;
-}
 
 /* ---- FFTW plans, one per length, kept ---------------------------------- */
 
@@ -382,7 +150,7 @@ static fft_plan *plan_for(size_t n, gs_err *e)
 
 void analysis_cleanup(void)
 {
-    pool_stop();
+    workpool_stop();
     for (int i = 0; i < PLANS_MAX; i++)
         plan_drop(&plans[i]);
     fftw_cleanup();
@@ -481,7 +249,7 @@ static int segmenter_init(segmenter *g, size_t nfft, double fs, const spectrum_o
     g->s2 = p->s2;
     g->denom = o->scale == SCALE_PSD ? fs * p->s2 : p->s1 * p->s1;
     size_t work = frames * nfft;
-    g->nt = threads_for(frames > 1 ? work : 0);
+    g->nt = workpool_threads_for(frames > 1 ? work : 0);
     if ((size_t)g->nt > frames)
         g->nt = frames ? (int)frames : 1;
     if (!plan_buffers(p, g->nt))
@@ -700,8 +468,8 @@ int spectrum_compute(const double *x, size_t n, double fs, const spectrum_opts *
         const size_t nchunks = (nb + WELCH_CHUNK - 1) / WELCH_CHUNK;
         for (j.s0 = 0; j.s0 < segs; j.s0 += block) {
             j.cnt = segs - j.s0 < block ? segs - j.s0 : block;
-            run_job(g.nt, j.cnt, welch_rows_item, &j);
-            run_job(g.nt, nchunks, welch_add_item, &j);
+            workpool_run(g.nt, j.cnt, welch_rows_item, &j);
+            workpool_run(g.nt, nchunks, welch_add_item, &j);
         }
     }
     free(rows);
@@ -801,7 +569,7 @@ static int frames_fill(const double *x, double fs, const segmenter *g, const siz
     if (g->nt == 1)
         frames_run(g, &bs, x, start, 0, nx, g->plan->in[0], g->plan->out[0], v);
     else
-        run_job(g->nt, (nx + chunk - 1) / chunk, frames_item, &j);
+        workpool_run(g->nt, (nx + chunk - 1) / chunk, frames_item, &j);
     m->nfft = g->nfft;
     m->df = fs / (double)g->nfft;
     m->opts = g->opts;
@@ -1326,7 +1094,7 @@ int order_resample(const double *x, const double *rpm, size_t n, double fs, doub
      * interval a search finds): shared among the threads */
     const size_t nblocks = (m + RESAMPLE_BLOCK - 1) / RESAMPLE_BLOCK;
     resample_job rj = {x, rpm, rev, n, fs, spr, m, xa, ra};
-    run_job(threads_for(m * TAPS), nblocks, resample_item, &rj);
+    workpool_run(workpool_threads_for(m * TAPS), nblocks, resample_item, &rj);
     double revs = rev[n - 1];
     free(rev);
     /* low-pass at max_order and decimate to ~2.56 samples per order */
@@ -1363,7 +1131,7 @@ int order_resample(const double *x, const double *rpm, size_t n, double fs, doub
             /* outputs independent: blocks of them shared among the threads */
             const size_t fb = 256, nfb = (md + fb - 1) / fb;
             fir_job fj = {xa, ra, m, h, half, D, fb, md, xd, rd};
-            run_job(threads_for(md * taps), nfb, fir_item, &fj);
+            workpool_run(workpool_threads_for(md * taps), nfb, fir_item, &fj);
             free(h);
             free(xa);
             free(ra);
@@ -1393,154 +1161,3 @@ int ordermap_compute(const order_signal *s, const spectrum_opts *o, tf_map *out,
     return GS_OK;
 }
 
-/* ---- peaks ------------------------------------------------------------------------ */
-
-static int peak_cmp(const void *a, const void *b)
-{
-    const spectral_peak *p = a, *q = b;
-    return p->value < q->value ? 1 : p->value > q->value ? -1 : (p->bin > q->bin) - (p->bin < q->bin);
-}
-
-size_t peaks_find(const spectrum *s, double min_value, spectral_peak *out, size_t nmax)
-{
-    if (s->nbins < 3 || nmax == 0)
-        return 0;
-    size_t count = 0, cap = 0;
-    spectral_peak *all = NULL;
-    const double *v = s->value;
-    const int power = s->opts.scale == SCALE_POWER || s->opts.scale == SCALE_PSD;
-    for (size_t k = 1; k + 1 < s->nbins; k++) {
-        if (!(v[k] > v[k - 1] && v[k] >= v[k + 1]) || v[k] < min_value)
-            continue;
-        if (count == cap) {
-            cap = cap ? 2 * cap : 256;
-            spectral_peak *grown = realloc(all, cap * sizeof *all);
-            if (!grown)
-                break;
-            all = grown;
-        }
-        spectral_peak *p = &all[count++];
-        memset(p, 0, sizeof *p);
-        p->bin = k;
-        p->freq = s->freq[k];
-        p->value = v[k];
-        if (v[k - 1] > 0 && v[k + 1] > 0) {
-            /* the parabola through the log amplitudes (half the log power) */
-            double f = power ? 0.5 : 1;
-            double a = f * log(v[k - 1]), b = f * log(v[k]), c = f * log(v[k + 1]);
-            double den = a - 2 * b + c;
-            if (den < 0) {
-                double d = 0.5 * (a - c) / den;
-                p->freq = s->freq[k] + d * s->df;
-                p->value = exp((b - 0.25 * (a - c) * d) / f);
-            }
-        }
-    }
-    if (count)
-        qsort(all, count, sizeof *all, peak_cmp);
-    size_t n = count < nmax ? count : nmax;
-    if (n)
-        memcpy(out, all, n * sizeof *all);
-    free(all);
-    return n;
-}
-
-void kinematics_at(double rpm1, int z1, int z2, int z3, int z4, kinematics *k)
-{
-    k->fr[0] = rpm1 / 60;
-    k->fr[1] = k->fr[0] * z1 / z2;
-    k->fr[2] = k->fr[1] * z3 / z4;
-    k->fm[0] = z1 * k->fr[0];
-    k->fm[1] = z3 * k->fr[1];
-}
-
-typedef struct label_cand {
-    double freq;            /* the source's kinematic frequency */
-    int complexity;
-    int order;              /* generation order, for equal complexity */
-    char name[32];
-} label_cand;
-
-static int cand_cmp(const void *a, const void *b)
-{
-    const label_cand *p = a, *q = b;
-    if (p->complexity != q->complexity)
-        return p->complexity - q->complexity;
-    return p->order - q->order;
-}
-
-static void multiple(char *buf, size_t n, int k, const char *what)
-{
-    if (k == 1)
-        snprintf(buf, n, "%s", what);
-    else
-        snprintf(buf, n, "%d%s", k, what);
-}
-
-#define CANDS_MAX 16
-
-static void add_cand(label_cand *c, int *nc, double freq, int complexity, const char *name)
-{
-    if (*nc >= CANDS_MAX)
-        return;
-    c[*nc].freq = freq;
-    c[*nc].complexity = complexity;
-    c[*nc].order = *nc;
-    snprintf(c[*nc].name, sizeof c[*nc].name, "%s", name);
-    (*nc)++;
-}
-
-void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol)
-{
-    static const char *const fr_names[3] = {"fr1", "fr2", "fr3"};
-    static const char *const fm_names[2] = {"fm1", "fm2"};
-    /* the shafts each mesh turns with: stage 1 fr1 fr2, stage 2 fr2 fr3 */
-    static const int mesh_shafts[2][2] = {{0, 1}, {1, 2}};
-    for (size_t i = 0; i < n; i++) {
-        label_cand c[CANDS_MAX];
-        int nc = 0;
-        const double f = p[i].freq;
-        char name[32], base[16], side[16];
-        for (int j = 0; j < 3; j++)
-            for (int h = 1; h <= 5; h++)
-                if (fabs(f - h * k->fr[j]) <= tol) {
-                    multiple(name, sizeof name, h, fr_names[j]);
-                    add_cand(c, &nc, h * k->fr[j], h, name);
-                }
-        for (int m = 0; m < 2; m++) {
-            int hmax = (int)floor((f + 3 * k->fr[mesh_shafts[m][0]] + tol) / k->fm[m]);
-            for (int h = 1; h <= hmax + 1; h++) {
-                double fh = h * k->fm[m];
-                multiple(base, sizeof base, h, fm_names[m]);
-                if (fabs(f - fh) <= tol)
-                    add_cand(c, &nc, fh, h, base);
-                for (int s = 0; s < 2; s++) {
-                    int j = mesh_shafts[m][s];
-                    for (int q = 1; q <= 3; q++)
-                        for (int sign = -1; sign <= 1; sign += 2)
-                            if (fabs(f - (fh + sign * q * k->fr[j])) <= tol) {
-                                multiple(side, sizeof side, q, fr_names[j]);
-                                snprintf(name, sizeof name, "%s%c%s", base, sign > 0 ? '+' : '-', side);
-                                add_cand(c, &nc, fh + sign * q * k->fr[j], h + q + 1, name);
-                            }
-                }
-            }
-        }
-        qsort(c, (size_t)nc, sizeof *c, cand_cmp);
-        p[i].label[0] = 0;
-        size_t used = 0;
-        /* the simplest source that fits, and those at exactly its
-         * frequency (coincidences of the train, fm1 = 3 fm2); others that
-         * only fall within the tolerance are not told apart by this
-         * resolution, and the simplest stands for them */
-        for (int j = 0, named = 0; j < nc && named < 4; j++) {
-            if (fabs(c[j].freq - c[0].freq) > 1e-9 * c[0].freq)
-                continue;
-            int w = snprintf(p[i].label + used, sizeof p[i].label - used, "%s%s", named++ ? "=" : "",
-                             c[j].name);
-            if (w < 0 || (size_t)w >= sizeof p[i].label - used)
-                break;
-            used += (size_t)w;
-        }
-    }
-}

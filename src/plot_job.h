@@ -72,6 +72,10 @@ int plot_frame(plot_job *j, double l, double r, double b, double t, double x0, d
 /* Fix only the left and right edges (before the title, which is centred
  * over the plot area); plot_frame then takes the same l and r. */
 void plot_hmargins(plot_job *j, double l, double r);
+/* The bins [*k0, *k1) of an ascending axis inside the range asked for
+ * (t0/t1, f0/f1 or rpm0/rpm1); fails when fewer than 2 remain. */
+int plot_axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1);
+
 /* A spectrum-like view as a line over its abscissa (xname [xunit]), the
  * peaks marked when they were found in this very view (peaks_kind: its
  * spectral_kind, 0: never); `what` names it in the title. */
