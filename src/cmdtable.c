@@ -9,10 +9,13 @@
 const command_def *const command_table[] = {
     &cmd_help, &cmd_set, &cmd_show, &cmd_reset, &cmd_load, &cmd_save,
     &cmd_source, &cmd_status, &cmd_stiffness, &cmd_modes, &cmd_run,
+    /* signal sets, then the analyses, the diagnosis of measured records,
+     * the outputs: help lists them in this order */
     &cmd_signals, &cmd_drop, &cmd_import, &cmd_spectrum, &cmd_peaks, &cmd_stft, &cmd_waterfall,
-    &cmd_rpmmap, &cmd_ordermap, &cmd_orderspectrum, &cmd_plot, &cmd_export, &cmd_history, &cmd_tui,
+    &cmd_rpmmap, &cmd_ordermap, &cmd_orderspectrum,
     &cmd_filter, &cmd_envelope, &cmd_kurtogram, &cmd_integrate, &cmd_cepstrum,
     &cmd_tacho, &cmd_tsa, &cmd_indicators,
+    &cmd_plot, &cmd_export, &cmd_history, &cmd_tui,
     &cmd_quit, NULL,
 };
 
