@@ -89,10 +89,50 @@ static size_t strongest_bin(const spectrum *sp)
     return best;
 }
 
+/* v rounded to an even count, at least 2; a value too large for llround
+ * (or not finite) gives a count larger than any signal, which the length
+ * checks refuse. */
+#define COUNT_HUGE 4e15
 static size_t even_round(double v)
 {
+    if (!(v < COUNT_HUGE))
+        return (size_t)COUNT_HUGE;
     size_t n = (size_t)llround(v / 2) * 2;
     return n < 2 ? 2 : n;
+}
+
+/* Refuse what would take more than maxmem, before allocating it: bytes is
+ * an estimate in double (no size_t product can wrap), opt the option that
+ * sized it and hint what to change. */
+static int mem_check(const gs_session *s, const char *cmd, const char *opt, double bytes, const char *hint,
+                     gs_err *e)
+{
+    double cap = params_num(&s->params, P_MAXMEM);     /* bytes */
+    if (bytes > cap)
+        return gs_fail(e, "%s: %s would take %.4g MiB, more than maxmem %.6g MiB (%s, or raise maxmem)", cmd,
+                       opt, bytes / 1048576, cap / 1048576, hint);
+    return GS_OK;
+}
+
+/* The bytes of a map of nx frames of nfft-sample transforms (the values,
+ * both axes, and each worker's frame and transform). */
+static double map_bytes(double nx, double nfft)
+{
+    if (nx < 1)
+        return 0;   /* no frame: the length check says why */
+    double ny = nfft / 2 + 1;
+    return nx * ny * sizeof(double) + (nx + ny) * sizeof(double) + 4 * nfft * 2 * sizeof(double);
+}
+
+/* The frames of nfft samples stepping by nfft (1 - overlap) in n (as
+ * stft_compute counts them). */
+static double frames_of(size_t n, size_t nfft, double overlap)
+{
+    if (nfft > n)
+        return 0;
+    double ov = floor(overlap * (double)nfft + 0.5);
+    double step = ov < (double)nfft ? (double)nfft - ov : 1;
+    return 1 + floor((double)(n - nfft) / step);
 }
 
 /* ---- spectrum and peaks ---------------------------------------------------- */
@@ -280,6 +320,10 @@ int view_stft_compute(gs_session *s, const stft_request *rq, stft_result *r, gs_
     if (analysis_open(s, "stft", &rq->a, STFT_NFFT_DEFAULT, MAP_OVERLAP_DEFAULT, &o, e) != GS_OK ||
         analysis_span("stft", &rq->a, &o, e) != GS_OK)
         return GS_ERR;
+    if (mem_check(s, "stft", "nfft= and overlap=",
+                  map_bytes(frames_of(o.span.i1 - o.span.i0, o.so.nfft, o.so.overlap), (double)o.so.nfft),
+                  "lower nfft= or overlap=, or shorten t0..t1", e) != GS_OK)
+        return GS_ERR;
     tf_map m;
     gs_err ae;
     if (stft_compute(o.sv.x + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, o.span.from, &o.so, &m, &ae) != GS_OK)
@@ -302,6 +346,9 @@ int view_waterfall_compute(gs_session *s, const waterfall_request *rq, waterfall
     if (by_rpm && !o.sv.rpm)
         return gs_fail(e, "waterfall: axis=rpm needs the speed of a run, and '%s' has none", o.sv.name);
     if (analysis_span("waterfall", &rq->a, &o, e) != GS_OK)
+        return GS_ERR;
+    if (o.so.nfft <= o.span.i1 - o.span.i0 && mem_check(s, "waterfall", "slices= and nfft=", map_bytes((double)slices, (double)o.so.nfft),
+                  "lower slices= or nfft=", e) != GS_OK)
         return GS_ERR;
     tf_map m;
     gs_err ae;
@@ -350,6 +397,15 @@ int view_rpmmap_compute(gs_session *s, const rpmmap_request *rq, rpmmap_result *
         if (!(binwidth > 0))
             return gs_fail(e, "rpmmap: binwidth must be positive, got %g rpm", binwidth);
     }
+    double frames = frames_of(o.span.i1 - o.span.i0, o.so.nfft, o.so.overlap);
+    if (mem_check(s, "rpmmap", rq->res.given ? "res= and overlap=" : "nfft= and overlap=",
+                  map_bytes(frames, (double)o.so.nfft), rq->res.given ? "raise res= or lower overlap="
+                  : "lower nfft= or overlap=", e) != GS_OK)
+        return GS_ERR;
+    if (mode == RPMMAP_BINS &&
+        mem_check(s, "rpmmap", "binwidth=", map_bytes(frames + (hi - lo) / binwidth + 2, (double)o.so.nfft),
+                  "raise binwidth=", e) != GS_OK)
+        return GS_ERR;
     tf_map m;
     gs_err ae;
     if (rpmmap_compute(o.sv.x + o.span.i0, rpm + o.span.i0, o.span.i1 - o.span.i0, o.sv.fs, &o.so, mode,
@@ -398,13 +454,46 @@ static int order_open(const gs_session *s, const char *cmd, const order_request 
         free(steady);
         return GS_ERR;
     }
-    double hi = 0;
-    for (size_t i = o->span.i0; i < o->span.i1; i++)
+    double hi = 0, lo = INFINITY, revs = 0;
+    for (size_t i = o->span.i0; i < o->span.i1; i++) {
         hi = fmax(hi, rpm[i]);
+        lo = fmin(lo, rpm[i]);
+        if (i > o->span.i0)
+            revs += (rpm[i - 1] + rpm[i]) / (2 * 60 * o->sv.fs);
+    }
     /* by default the orders every speed of the span shows below fs/2 */
     double orders = rq->orders.given ? rq->orders.v : hi > 0 ? floor(0.5 * o->sv.fs / (hi / 60)) : 0;
-    gs_err ae;
+    if (rq->orders.given && orders < res) {
+        free(steady);
+        return gs_fail(e, "%s: orders must be at least res= (%g orders), got %g", cmd, res, orders);
+    }
     size_t n = o->span.i1 - o->span.i0;
+    if (lo > 0 && isfinite(revs)) {
+        /* what order_resample and the transform will take, before they do */
+        if (revs < 1 / res) {
+            free(steady);
+            return gs_fail(e, "%s: a resolution of %g orders needs frames of %.3g revolutions, and the "
+                           "span covers %.3g (raise res=)", cmd, res, 1 / res, revs);
+        }
+        double spr = 2 * ceil(0.5 * o->sv.fs / (lo / 60)), m = floor(revs * spr) + 1;
+        double bytes = (double)n * sizeof(double) + 2 * m * sizeof(double);
+        double D = orders > 0 ? floor(spr / (2.56 * orders)) : 0;
+        if (D >= 2) {
+            bytes += (24 * D + 1) * sizeof(double) + 2 * (m / D + 1) * sizeof(double);
+            m = m / D + 1;
+            spr /= D;
+        }
+        double nfft = 2 * fmax(1, floor(spr / res / 2 + 0.5));
+        bytes += map_bytes(nfft < m ? 1 + (m - nfft) / fmax(1, nfft - floor(o->so.overlap * nfft + 0.5)) : 1,
+                           nfft);
+        char opt[96];
+        snprintf(opt, sizeof opt, "orders=%g with res=%g", orders, res);
+        if (mem_check(s, cmd, opt, bytes, "raise orders= or res=, or shorten t0..t1", e) != GS_OK) {
+            free(steady);
+            return GS_ERR;
+        }
+    }
+    gs_err ae;
     int rc = order_resample(o->sv.x + o->span.i0, rpm + o->span.i0, n, o->sv.fs, orders, os, &ae);
     free(steady);
     if (rc != GS_OK)
