@@ -165,36 +165,46 @@ int plot_open(plot_job *j)
             snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
     }
     /* a quoted path, or the refusal that names what is not allowed */
-    char q[2400];
+    char q[2 * PATH_MAX + 8];
     if (gp_quote_path(q, sizeof q, j->path, &j->e) != GS_OK)
         return cmd_fail(ctx, "plot %s: file name refused: %s", kind, j->e.msg);
     {
         /* a directory that is not there: say so before gnuplot does */
         const char *slash = strrchr(j->path, '/');
-        char parent[1024];
+        char parent[PATH_MAX];
         snprintf(parent, sizeof parent, "%.*s", slash ? (int)(slash - j->path) : 1, slash ? j->path : ".");
         struct stat st;
         if (slash && slash != j->path && (stat(parent, &st) != 0 || !S_ISDIR(st.st_mode)))
             return cmd_fail(ctx, "plot %s: cannot write '%s': there is no directory '%s'", kind, j->path, parent);
     }
+    if (file_target_open(j->path, &j->target, &j->e) != GS_OK)
+        return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
     if (png_signature(j->path) == 0 && !params_int(&s->params, P_OVERWRITE))
         return cmd_fail(ctx, "plot %s: '%s' exists and is not a PNG; choose another file= or set overwrite on",
                         kind, j->path);
-    const char *slash = strrchr(j->path, '/');
-    int dirlen = slash ? (int)(slash - j->path + 1) : 0;
-    snprintf(j->tmp, sizeof j->tmp, "%.*s.%s.tmp%ld", dirlen, j->path, slash ? slash + 1 : j->path,
-             (long)getpid());
-    if (gp_quote_path(q, sizeof q, j->tmp, &j->e) != GS_OK)
+    /* rendered beside the file (a link's target), or in $TMPDIR for a
+     * stream; registered for the signal handlers to remove */
+    int fd = file_temp_name(&j->target, j->tmp, sizeof j->tmp, &j->e);
+    if (fd < 0)
+        return cmd_fail(ctx, "plot %s: %s", kind, j->e.msg);
+    close(fd);
+    gs_err ce;
+    if (gp_quote_path(q, sizeof q, j->tmp, &j->e) != GS_OK) {
+        file_temp_commit(&j->target, j->tmp, GS_ERR, &ce);
         return cmd_fail(ctx, "plot %s: file name refused: %s", kind, j->e.msg);
+    }
     const char *program = getenv("GEARSCOPE_GNUPLOT"), *limit = getenv("GEARSCOPE_PLOT_TIMEOUT");
     double timeout = limit && atof(limit) > 0 ? atof(limit) : PLOT_TIMEOUT;
     j->started = wall_clock();
-    if (gp_open(&j->gp, program && *program ? program : "gnuplot", timeout, &j->e) != GS_OK)
+    if (gp_open(&j->gp, program && *program ? program : "gnuplot", timeout, &j->e) != GS_OK) {
+        file_temp_commit(&j->target, j->tmp, GS_ERR, &ce);
         return cmd_fail(ctx, "plot: %s", j->e.msg);
+    }
     if (gp_cmd(j->gp, &j->e, "set terminal pngcairo size %d,%d enhanced font 'sans,%d' linewidth 1.5\n"
                "set output %s\nset grid\nset key noenhanced\n", j->width, j->height,
                j->width >= 1000 ? 13 : 10, q) != GS_OK) {
         gp_close(j->gp);
+        file_temp_commit(&j->target, j->tmp, GS_ERR, &ce);
         return cmd_fail(ctx, "plot: %s", j->e.msg);
     }
     j->opened = 1;
@@ -412,7 +422,7 @@ static int layout_report(plot_job *j)
     const char *file = getenv("GEARSCOPE_PLOT_LAYOUT");
     if (!file || !*file)
         return GS_OK;
-    char q[2400];
+    char q[2 * PATH_MAX + 8];
     if (gp_quote_path(q, sizeof q, file, &j->e) != GS_OK)
         return GS_ERR;
     int rc = plot_gp(j, "set print %s append\nprint 'kind %s %d %d %.3g'\n"
@@ -443,12 +453,12 @@ static int plot_end(plot_job *j, int rc)
         rc = gp_sync(j->gp, &j->e);
     gp_close(j->gp);
     j->gp = NULL;
-    if (rc == GS_OK && rename(j->tmp, j->path) != 0) {
-        gs_fail(&j->e, "cannot write '%s': %s", j->path, strerror(errno));
+    gs_err ce;
+    if (file_temp_commit(&j->target, j->tmp, rc, &ce) != GS_OK && rc == GS_OK) {
+        j->e = ce;
         rc = GS_ERR;
     }
     if (rc != GS_OK) {
-        unlink(j->tmp);
         return j->own ? cmd_fail(ctx, "%s", j->e.msg) : cmd_fail(ctx, "plot: %s", j->e.msg);
     }
     fprintf(ctx->out, "plot: %s written to %s (%dx%d, %.2f s)\n", j->kind, j->path, j->width, j->height,

@@ -37,7 +37,8 @@ static int do_save(gs_ctx *ctx, int argc, lex_word *argv)
     int replaced = 0;
     if (session_save_file(ctx->session, argc ? argv[0].text : NULL, &replaced, &ctx->err) != GS_OK)
         return GS_ERR;
-    fprintf(ctx->out, "saved session '%s' to %s%s\n", ctx->session->name, ctx->session->path,
+    /* (the path written: a device or FIFO does not become the session's file) */
+    fprintf(ctx->out, "saved session '%s' to %s%s\n", ctx->session->name, argc ? argv[0].text : ctx->session->path,
             replaced ? " (replacing the previous version)" : "");
     return GS_OK;
 }

@@ -64,10 +64,10 @@ int csv_commit(csv_doc *d, const char *path, int overwrite, gs_err *e)
         return gs_fail(e, "out of memory");
     }
     d->f = NULL;
-    struct stat st;
+    file_target t;
     int rc;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-        rc = gs_fail(e, "'%s' is a directory: give a file name", path);
+    if (file_target_open(path, &t, e) != GS_OK)
+        rc = GS_ERR;
     else if (!overwrite && file_has_magic(path, CSV_MAGIC, strlen(CSV_MAGIC)) == 0)
         rc = gs_fail(e, "'%s' exists and is not a gearscope export: not replacing it "
                      "(set overwrite on to allow)", path);

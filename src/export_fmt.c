@@ -100,37 +100,31 @@ static int target_is_ours(const char *path, export_format f)
 
 static int check_target(const export_spec *sp, gs_err *e)
 {
-    struct stat st;
-    if (stat(sp->path, &st) == 0 && S_ISDIR(st.st_mode))
-        return gs_fail(e, "'%s' is a directory: give a file name", sp->path);
-    if (!sp->overwrite && target_is_ours(sp->path, sp->format) == 0)
+    file_target t;
+    if (file_target_open(sp->path, &t, e) != GS_OK)
+        return GS_ERR;
+    if (t.kind != TARGET_STREAM && !sp->overwrite && target_is_ours(sp->path, sp->format) == 0)
         return gs_fail(e, "'%s' exists and is not a gearscope %s export: not replacing it (set overwrite on "
                        "to allow)", sp->path, format_names[sp->format]);
     return GS_OK;
 }
 
-/* A fresh name beside path for a library to write; renamed over at the end. */
-static int temp_beside(const char *path, char *tmp, size_t size, gs_err *e)
+/* A fresh name for a library to write (beside the file; in $TMPDIR for a
+ * stream), renamed over or copied in at the end (session.h, file targets). */
+static int temp_beside(const char *path, file_target *t, char *tmp, size_t size, gs_err *e)
 {
-    if (snprintf(tmp, size, "%s.tmpXXXXXX", path) >= (int)size)
-        return gs_fail(e, "file name '%s' is too long", path);
-    int fd = mkstemp(tmp);
+    if (file_target_open(path, t, e) != GS_OK)
+        return GS_ERR;
+    int fd = file_temp_name(t, tmp, size, e);
     if (fd < 0)
-        return gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
+        return GS_ERR;
     close(fd);
     return GS_OK;
 }
 
-static int finish(const char *tmp, const char *path, int rc, gs_err *e)
+static int finish(const file_target *t, const char *tmp, int rc, gs_err *e)
 {
-    if (rc == GS_OK && rename(tmp, path) != 0)
-        rc = gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
-    if (rc != GS_OK)
-        unlink(tmp);
-    return rc;
+    return file_temp_commit(t, tmp, rc, e);
 }
 
 /* Every column of one length and rate (the frame formats). */
@@ -244,8 +238,9 @@ static int write_snd(const export_spec *sp, double *fullscale, gs_err *e)
     if (used >= sizeof comment)
         return gs_fail(e, "%s: the names and units of %zu signals are too long for the file's comment", fmt,
                        sp->ncols);
-    char tmp[1100];
-    if (temp_beside(sp->path, tmp, sizeof tmp, e) != GS_OK)
+    char tmp[PATH_MAX + 32];
+    file_target t;
+    if (temp_beside(sp->path, &t, tmp, sizeof tmp, e) != GS_OK)
         return GS_ERR;
     SF_INFO si = {0};
     si.samplerate = (int)c0->fs;
@@ -254,7 +249,7 @@ static int write_snd(const export_spec *sp, double *fullscale, gs_err *e)
                 : pcm ? SF_FORMAT_WAV | SF_FORMAT_PCM_24 : SF_FORMAT_WAV | SF_FORMAT_FLOAT;
     SNDFILE *s = sf_open(tmp, SFM_WRITE, &si);
     if (!s)
-        return finish(tmp, sp->path, gs_fail(e, "cannot write '%s' as %s: %s", sp->path, fmt, sf_strerror(NULL)), e);
+        return finish(&t, tmp, gs_fail(e, "cannot write '%s' as %s: %s", sp->path, fmt, sf_strerror(NULL)), e);
     int rc = GS_OK;
     if (sf_set_string(s, SF_STR_COMMENT, comment) != 0 || sf_set_string(s, SF_STR_SOFTWARE, line) != 0)
         rc = gs_fail(e, "cannot write '%s' as %s: its comment is refused (%s)", sp->path, fmt, sf_strerror(s));
@@ -286,7 +281,7 @@ static int write_snd(const export_spec *sp, double *fullscale, gs_err *e)
         rc = gs_fail(e, "cannot write '%s': %s", sp->path, sf_strerror(NULL));
     if (fullscale)
         *fullscale = fsc;
-    return finish(tmp, sp->path, rc, e);
+    return finish(&t, tmp, rc, e);
 }
 
 /* ---- MAT v5, v7.3 ----------------------------------------------------------- */
@@ -300,14 +295,15 @@ static int write_mat(const export_spec *sp, gs_err *e)
     for (size_t i = 0; i < sp->ncols; i++)
         if (!strcmp(sp->col[i].name, "fs"))
             return gs_fail(e, "mat: a signal named 'fs' would clash with the rate's variable fs");
-    char tmp[1100], header[128];
-    if (temp_beside(sp->path, tmp, sizeof tmp, e) != GS_OK)
+    char tmp[PATH_MAX + 32], header[128];
+    file_target t;
+    if (temp_beside(sp->path, &t, tmp, sizeof tmp, e) != GS_OK)
         return GS_ERR;
     first_line(sp->provenance, header, 116);
     unlink(tmp);    /* matio creates the file itself (HDF5 would refuse an existing one) */
     mat_t *m = Mat_CreateVer(tmp, header, sp->format == EXPORT_MAT73 ? MAT_FT_MAT73 : MAT_FT_MAT5);
     if (!m)
-        return finish(tmp, sp->path, gs_fail(e, "cannot write '%s' as %s", sp->path, format_names[sp->format]), e);
+        return finish(&t, tmp, gs_fail(e, "cannot write '%s' as %s", sp->path, format_names[sp->format]), e);
     int rc = GS_OK;
     for (size_t i = 0; i < sp->ncols && rc == GS_OK; i++) {
         size_t dims[2] = {sp->col[i].n, 1};
@@ -328,7 +324,7 @@ static int write_mat(const export_spec *sp, gs_err *e)
     }
     if (Mat_Close(m) != 0 && rc == GS_OK)
         rc = gs_fail(e, "cannot write '%s' as %s", sp->path, format_names[sp->format]);
-    return finish(tmp, sp->path, rc, e);
+    return finish(&t, tmp, rc, e);
 }
 
 /* ---- UFF 58 ASCII ------------------------------------------------------------- */

@@ -39,4 +39,13 @@ extern volatile sig_atomic_t gs_interrupted;
 /* SIGINT sets gs_interrupted; no SA_RESTART, so blocking reads see EINTR. */
 void gs_catch_sigint(void);
 
+/* The cleanup slot: the one temporary file being written (a save, export
+ * or plot registers it, and clears it once renamed or removed).  SIGTERM
+ * and SIGHUP (gs_catch_fatal) unlink it, then take their default action;
+ * the handler reads only a static buffer and calls only unlink, signal and
+ * raise (async-signal-safe). */
+void gs_temp_register(const char *path);
+void gs_temp_clear(void);
+void gs_catch_fatal(void);
+
 #endif

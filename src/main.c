@@ -116,6 +116,7 @@ int main(int argc, char **argv)
     ctx.out = stdout;
     ctx.err_out = stderr;
     gs_catch_sigint();
+    gs_catch_fatal();
 
     int rc = 0;
     if (tui) {

@@ -6,6 +6,7 @@
 
 #include "gnuplot.h"
 #include "viewtable.h"
+#include "session.h"
 
 #define PI 3.14159265358979323846
 
@@ -40,8 +41,9 @@ typedef struct plot_job {
     char name_base[96];         /* else what names the file (overlays: "a+b"), or "" */
     quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
     int opened;                 /* plot_open started gnuplot: plot_end finishes */
-    char path[1024];            /* the target */
-    char tmp[1100];             /* rendered here, then renamed */
+    char path[PATH_MAX];        /* the target */
+    file_target target;         /* where it leads (session.h, file targets) */
+    char tmp[PATH_MAX + 32];    /* rendered here, then renamed (or copied into a stream) */
     int width, height;
     int db, db_given;
     double from, to;            /* the x range asked for, or NAN */

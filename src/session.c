@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -99,8 +100,177 @@ void session_name_from_path(const char *path, char *name, size_t n)
         name[l - 4] = '\0';
 }
 
+/* ---- file targets ------------------------------------------------------- */
+
+int file_target_open(const char *path, file_target *t, gs_err *e)
+{
+    memset(t, 0, sizeof *t);
+    size_t len = strlen(path);
+    if (len == 0)
+        return gs_fail(e, "the file name is empty");
+    /* never cut: a name the system cannot hold (with the temporary's
+     * suffix beside it) is refused */
+    if (len + FILE_TEMP_SUFFIX >= PATH_MAX)
+        return gs_fail(e, "file name '%.32s...' is %zu bytes, longer than the %d the system allows (PATH_MAX, "
+                       "with room for a temporary beside it)", path, len, PATH_MAX - 1 - FILE_TEMP_SUFFIX);
+    for (const char *p = path; *p;) {
+        const char *slash = strchr(p, '/');
+        size_t n = slash ? (size_t)(slash - p) : strlen(p);
+        size_t room = slash ? NAME_MAX : NAME_MAX - FILE_TEMP_SUFFIX;
+        if (n > room)
+            return gs_fail(e, "file name '%.32s...' has a component of %zu bytes, longer than the %zu the "
+                           "system allows (NAME_MAX%s)", p, n, room, slash ? "" : ", with room for a temporary");
+        p += n + (slash != NULL);
+    }
+    str_copy(t->path, path, sizeof t->path);
+    struct stat st, lst;
+    if (lstat(path, &lst) != 0) {
+        t->kind = TARGET_NEW;  /* or a missing directory: the write says so */
+        return GS_OK;
+    }
+    if (stat(path, &st) != 0)
+        return gs_fail(e, "'%s' is a symbolic link to nothing (%s): not replaced (give the file itself)", path,
+                       strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return gs_fail(e, "'%s' is a directory: give a file name", path);
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+        t->kind = TARGET_STREAM;    /* written through, where it leads */
+        return GS_OK;
+    }
+    if (!S_ISREG(st.st_mode))
+        return gs_fail(e, "'%s' is a %s, not a regular file: not written", path,
+                       S_ISSOCK(st.st_mode) ? "socket" : S_ISBLK(st.st_mode) ? "block device" : "special file");
+    t->kind = TARGET_FILE;
+    if (S_ISLNK(lst.st_mode) && (!strncmp(path, "/dev/", 5) || !strncmp(path, "/proc/", 6)))
+        /* /dev/stdout into a file: renaming over that file would take it
+         * from under the descriptor, writing in would clash with it */
+        return gs_fail(e, "'%s' leads to a regular file through an open descriptor: not written (name the "
+                       "file itself, or a pipe)", path);
+    if (S_ISLNK(lst.st_mode)) {
+        /* a link to a file: the file is replaced, the link stays */
+        char real[PATH_MAX];
+        if (!realpath(path, real))
+            return gs_fail(e, "cannot follow the symbolic link '%s': %s", path, strerror(errno));
+        if (strlen(real) + FILE_TEMP_SUFFIX >= PATH_MAX)
+            return gs_fail(e, "'%s' leads to a path longer than the system allows", path);
+        str_copy(t->path, real, sizeof t->path);
+        t->link = 1;
+    }
+    return GS_OK;
+}
+
+/* Open a stream target for writing: a FIFO without a reader is refused
+ * rather than waited on; then writes block as a pipe's do. */
+static int stream_open(const char *path, gs_err *e)
+{
+    int fd = open(path, O_WRONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) {
+        if (errno == ENXIO)
+            return gs_fail(e, "cannot write '%s': it is a FIFO that nothing reads", path), -1;
+        return gs_fail(e, "cannot write '%s': %s", path, strerror(errno)), -1;
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl >= 0)
+        fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    return fd;
+}
+
+static int write_all(int fd, const char *data, size_t len)
+{
+    size_t done = 0;
+    while (done < len) {
+        ssize_t w = write(fd, data + done, len - done);
+        if (w < 0) {
+            if (errno == EINTR && !gs_interrupted)
+                continue;   /* Ctrl-C stops a write a FIFO's reader holds up */
+            return -1;
+        }
+        done += (size_t)w;
+    }
+    return 0;
+}
+
+static int stream_write(const char *path, const char *data, size_t len, gs_err *e)
+{
+    int fd = stream_open(path, e);
+    if (fd < 0)
+        return GS_ERR;
+    if (write_all(fd, data, len) != 0) {
+        int err = errno;
+        close(fd);
+        return gs_fail(e, "cannot write '%s': %s", path, strerror(err));
+    }
+    if (close(fd) != 0)
+        return gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
+    return GS_OK;
+}
+
+int file_temp_name(const file_target *t, char *tmp, size_t size, gs_err *e)
+{
+    if (t->kind == TARGET_STREAM) {
+        /* a device's directory is not ours to write in */
+        const char *dir = getenv("TMPDIR");
+        if (!dir || !*dir || strlen(dir) + 32 >= size)
+            dir = "/tmp";
+        snprintf(tmp, size, "%s/gearscope.tmpXXXXXX", dir);
+    } else if (snprintf(tmp, size, "%s.tmpXXXXXX", t->path) >= (int)size) {
+        return gs_fail(e, "file name '%.32s...' is too long", t->path);
+    }
+    int fd = mkstemp(tmp);
+    if (fd < 0)
+        return gs_fail(e, "cannot write '%s': %s", t->path, strerror(errno)), -1;
+    gs_temp_register(tmp);
+    /* mkstemp makes the file 0600; an output is an ordinary document */
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    return fd;
+}
+
+int file_temp_commit(const file_target *t, const char *tmp, int rc, gs_err *e)
+{
+    if (rc == GS_OK && t->kind == TARGET_STREAM) {
+        /* a stream is written through: the temporary's bytes copied in */
+        int in = open(tmp, O_RDONLY);
+        int out = in < 0 ? -1 : stream_open(t->path, e);
+        if (in < 0)
+            rc = gs_fail(e, "cannot read back '%s': %s", tmp, strerror(errno));
+        else if (out < 0)
+            rc = GS_ERR;
+        char buf[65536];
+        ssize_t got = 0;
+        while (rc == GS_OK && (got = read(in, buf, sizeof buf)) != 0) {
+            if (got < 0 && errno == EINTR && !gs_interrupted)
+                continue;
+            if (got < 0 || write_all(out, buf, (size_t)got) != 0)
+                rc = gs_fail(e, "cannot write '%s': %s", t->path, strerror(errno));
+        }
+        if (out >= 0 && close(out) != 0 && rc == GS_OK)
+            rc = gs_fail(e, "cannot write '%s': %s", t->path, strerror(errno));
+        if (in >= 0)
+            close(in);
+        unlink(tmp);
+    } else if (rc == GS_OK && rename(tmp, t->path) != 0) {
+        rc = gs_fail(e, "cannot write '%s': %s", t->path, strerror(errno));
+        unlink(tmp);
+    } else if (rc != GS_OK) {
+        unlink(tmp);
+    }
+    gs_temp_clear();
+    return rc;
+}
+
 int file_has_magic(const char *path, const char *magic, size_t len)
 {
+    /* never opened unless a regular file: a FIFO's open would wait for a
+     * writer, a device's read is no file's content */
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return errno == ENOENT ? -1 : 0;
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))
+        return 1;   /* a stream: written through, nothing in it to lose */
+    if (!S_ISREG(st.st_mode))
+        return 0;
     FILE *f = fopen(path, "rb");
     if (!f)
         return errno == ENOENT ? -1 : 0;
@@ -114,47 +284,30 @@ int file_has_magic(const char *path, const char *magic, size_t len)
 
 int file_write_atomic(const char *path, const char *data, size_t len, gs_err *e)
 {
-    char tmp[1100];
-    if (snprintf(tmp, sizeof tmp, "%s.tmpXXXXXX", path) >= (int)sizeof tmp)
-        return gs_fail(e, "file name '%s' is too long", path);
-    int fd = mkstemp(tmp);
+    file_target t;
+    if (file_target_open(path, &t, e) != GS_OK)
+        return GS_ERR;
+    if (t.kind == TARGET_STREAM)
+        return stream_write(t.path, data, len, e);
+    char tmp[PATH_MAX + 32];
+    int fd = file_temp_name(&t, tmp, sizeof tmp, e);
     if (fd < 0)
-        return gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
-    /* mkstemp makes the file 0600; a session is an ordinary document */
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-    size_t done = 0;
-    while (done < len) {
-        ssize_t w = write(fd, data + done, len - done);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            int err = errno;
-            close(fd);
-            unlink(tmp);
-            return gs_fail(e, "cannot write '%s': %s", path, strerror(err));
-        }
-        done += (size_t)w;
+        return GS_ERR;
+    int rc = GS_OK;
+    if (write_all(fd, data, len) != 0) {
+        rc = gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
+        close(fd);
+    } else if (fsync(fd) != 0 || close(fd) != 0) {
+        rc = gs_fail(e, "cannot write '%s': %s", path, strerror(errno));
     }
-    if (fsync(fd) != 0 || close(fd) != 0) {
-        int err = errno;
-        unlink(tmp);
-        return gs_fail(e, "cannot write '%s': %s", path, strerror(err));
-    }
-    if (rename(tmp, path) != 0) {
-        int err = errno;
-        unlink(tmp);
-        return gs_fail(e, "cannot write '%s': %s", path, strerror(err));
-    }
-    return GS_OK;
+    return file_temp_commit(&t, tmp, rc, e);
 }
 
 int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e)
 {
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-        return gs_fail(e, "'%s' is a directory: give a file name", path);
+    file_target t;
+    if (file_target_open(path, &t, e) != GS_OK)
+        return GS_ERR;
     if (!overwrite && file_has_magic(path, SESSION_MAGIC, strlen(SESSION_MAGIC)) == 0)
         return gs_fail(e, "'%s' exists and is not a gearscope session: not replacing it "
                        "(set overwrite on to allow)", path);

@@ -13,6 +13,8 @@
 #ifndef SESSION_H
 #define SESSION_H
 
+#include <limits.h>
+
 #include "gearbox.h"
 #include "params.h"
 #include "signals.h"
@@ -25,7 +27,7 @@
 typedef struct gs_session {
     gs_params params;
     char name[128];     /* "paper": plots are <outdir>/<name>-<kind>.png */
-    char path[1024];    /* file it was loaded from or saved to, or "" */
+    char path[PATH_MAX];    /* file it was loaded from or saved to, or "" */
     int modified;       /* parameters changed since load/save */
     stiffness_cache stiffness;  /* TVMS tables of both stages */
     /* the signal sets, side by side (session_ops.h): each run's and import's */
@@ -67,10 +69,37 @@ const signal_set *session_last_run(const gs_session *s);
 void session_name_from_path(const char *path, char *name, size_t n);
 
 /* Is the file at path (if any) of the kind whose first bytes are `magic`?
- * Returns 1 yes, 0 no, -1 when it does not exist. */
+ * Returns 1 yes (and for a stream, a character device or FIFO: written
+ * through, never opened here, nothing in it to lose), 0 no, -1 when it does
+ * not exist.  Opens regular files only, so it never waits on a FIFO. */
 int file_has_magic(const char *path, const char *magic, size_t len);
 
-/* Write `data` to path atomically: temporary file + fsync + rename. */
+/* Where a write to a path goes (docs/reliability.md, "Bounds and file
+ * targets").  A path is never cut: longer than PATH_MAX, or a component
+ * longer than NAME_MAX (each with room for a temporary's suffix), it is
+ * refused.  A directory, socket, block device or dangling symbolic link is
+ * refused; a character device or FIFO is a stream, written through and
+ * never renamed over; a symbolic link to a file leads to that file (path
+ * holds it), which is replaced and the link kept. */
+#define FILE_TEMP_SUFFIX 24     /* the most a temporary adds to a name */
+typedef enum { TARGET_NEW, TARGET_FILE, TARGET_STREAM } file_target_kind;
+typedef struct file_target {
+    file_target_kind kind;
+    int link;                   /* path reached through a symbolic link */
+    char path[PATH_MAX];        /* the file written (a link's target) */
+} file_target;
+int file_target_open(const char *path, file_target *t, gs_err *e);
+
+/* A temporary for t (beside a file; in $TMPDIR or /tmp for a stream),
+ * made, registered in the cleanup slot (gs.h) and opened: returns its fd, -1 with
+ * e.  file_temp_commit renames it over the file (or copies it into the
+ * stream) when rc is GS_OK, else removes it, and clears the slot. */
+int file_temp_name(const file_target *t, char *tmp, size_t size, gs_err *e);
+int file_temp_commit(const file_target *t, const char *tmp, int rc, gs_err *e);
+
+/* Write `data` to the target of path: a file atomically (temporary file +
+ * fsync + rename; the temporary removed on failure and on a signal), a
+ * stream written through with every write error reported. */
 int file_write_atomic(const char *path, const char *data, size_t len, gs_err *e);
 
 #endif

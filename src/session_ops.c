@@ -96,16 +96,21 @@ int session_save_file(gs_session *s, const char *path, int *replaced, gs_err *e)
     if (!path[0])
         return gs_fail(e, "save needs a FILE: this session has not been saved yet "
                        "(for example: save mysession.gss)");
+    file_target t;     /* refuses a path too long for target: never cut */
+    if (file_target_open(path, &t, e) != GS_OK)
+        return GS_ERR;
     char target[sizeof s->path];
     str_copy(target, path, sizeof target);
-    int existed = file_has_magic(target, SESSION_MAGIC, strlen(SESSION_MAGIC)) >= 0;
+    int existed = t.kind == TARGET_FILE;
     if (session_save(&s->params, target, params_int(&s->params, P_OVERWRITE), e) != GS_OK)
         return GS_ERR;
+    if (replaced)
+        *replaced = existed;
+    if (t.kind == TARGET_STREAM)
+        return GS_OK;   /* a device or FIFO is no file to load it from: still unsaved */
     str_copy(s->path, target, sizeof s->path);
     session_name_from_path(target, s->name, sizeof s->name);
     s->modified = 0;
-    if (replaced)
-        *replaced = existed;
     return GS_OK;
 }
 

@@ -230,6 +230,16 @@ static int tsa_of(const char *cmd, const signal_view *sv, const tsa_opts *o, tsa
     if (shaft_of(cmd, sv, o, &ratio, mesh, e) != GS_OK ||
         speed_of(cmd, sv, o, ratio, &sp, &sc, what, n, e) != GS_OK)
         return GS_ERR;
+    /* fewer than 2 samples per revolution: no order 1 below the Nyquist,
+     * and revolutions without end to average (spr=1e-9 never returned) */
+    double fastest = sc;
+    for (size_t i = 0; sp && i < sv->n; i++)
+        fastest = fmax(fastest, sp[i]);
+    if (fastest > 0.5) {
+        free(sp);
+        return gs_fail(e, "%s: %s gives %.3g samples per revolution; a TSA needs at least 2", cmd, what,
+                       1 / fastest);
+    }
     gs_err te;
     int rc = tsa_compute(sv->x, sv->n, sp, sc, o->revs.given ? (size_t)o->revs.v : 0, t, &te);
     free(sp);
