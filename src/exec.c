@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define MAX_SOURCE_DEPTH 16
 
@@ -53,24 +54,29 @@ static int runs_in(const lex_line *l)
 
 /* The runs a script holds, so that the progress of each can say which of
  * how many it is (a sourced file's runs are not counted: its name may come
- * from a variable; the count is then a lower bound and the line says so). */
+ * from a variable; the count is then a lower bound and the line says so).
+ * Only a regular file is read ahead (bounded as the run reads it); a pipe
+ * or a device is not known. */
 static int runs_in_file(gs_ctx *ctx, FILE *f)
 {
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode))
+        return 0;
     long at = ftell(f);
     if (at < 0)
-        return 0;       /* a pipe: not known */
-    char *line = NULL;
-    size_t cap = 0;
+        return 0;
+    lex_reader rd;
+    lex_reader_init(&rd, f, LEX_SCRIPT_MAX);
     int n = 0;
-    while (getline(&line, &cap, f) >= 0) {
+    gs_err e;
+    while (lex_read_line(&rd, &e) > 0) {
         lex_line l;
-        gs_err e;
-        if (lex_split(line, ctx->args.argc ? &ctx->args : NULL, &l, &e) == GS_OK) {
+        if (lex_split(rd.line, ctx->args.argc ? &ctx->args : NULL, &l, &e) == GS_OK) {
             n += runs_in(&l);
             lex_free(&l);
         }
     }
-    free(line);
+    lex_reader_free(&rd);
     clearerr(f);
     fseek(f, at, SEEK_SET);
     return n;
@@ -100,27 +106,51 @@ int exec_line(gs_ctx *ctx, const char *line)
             if (params_int(&ctx->session->params, P_ONERROR) == 0)
                 break;
         }
+        /* Ctrl-C stops the line whatever onerror says: a run keeps its
+         * signals, the commands after it do not run.  In a file the file
+         * says so (exec_stream); at the prompt only when something is left
+         * out; from -c always, and the status is 1. */
+        if (gs_interrupted) {
+            int left = i + 1 < l.ncmd;
+            if (!ctx->src && (!ctx->interactive || left)) {
+                cmd_fail(ctx, "interrupted (Ctrl-C): the rest of the line is not run");
+                exec_report(ctx);
+                ctx->failures++;
+                rc = GS_ERR;
+            }
+            break;
+        }
     }
     lex_free(&l);
     fflush(ctx->out);
     return rc;
 }
 
-int exec_stream(gs_ctx *ctx, FILE *f, const char *name)
+static int exec_reader(gs_ctx *ctx, FILE *f, const char *name, size_t max_total)
 {
     const char *saved_src = ctx->src;
     int saved_line = ctx->line;
-    char *line = NULL;
-    size_t cap = 0;
-    int rc = GS_OK, lineno = 0;
+    int rc = GS_OK, got;
     ctx->src = name;
     if (ctx->depth <= 1 && !ctx->interactive) {
         ctx->runs_total = runs_in_file(ctx, f);
         ctx->runs_done = 0;
     }
-    while (!ctx->quit && getline(&line, &cap, f) >= 0) {
-        ctx->line = ++lineno;
-        if (exec_line(ctx, line) != GS_OK) {
+    lex_reader rd;
+    lex_reader_init(&rd, f, max_total);
+    gs_err e;
+    while (!ctx->quit && (got = lex_read_line(&rd, &e)) != 0) {
+        ctx->line = rd.lineno;
+        if (got < 0) {
+            /* a read that Ctrl-C interrupted (a pipe waiting) is said below */
+            if (!(errno == EINTR && gs_interrupted)) {
+                cmd_fail_err(ctx, &e);
+                exec_report(ctx);
+                ctx->failures++;
+                rc = GS_ERR;
+                break;
+            }
+        } else if (exec_line(ctx, rd.line) != GS_OK) {
             rc = GS_ERR;
             if (params_int(&ctx->session->params, P_ONERROR) == 0)
                 break;
@@ -135,10 +165,15 @@ int exec_stream(gs_ctx *ctx, FILE *f, const char *name)
             break;
         }
     }
-    free(line);
+    lex_reader_free(&rd);
     ctx->src = saved_src;
     ctx->line = saved_line;
     return rc;
+}
+
+int exec_stream(gs_ctx *ctx, FILE *f, const char *name)
+{
+    return exec_reader(ctx, f, name, 0);
 }
 
 int exec_file(gs_ctx *ctx, const char *path)
@@ -146,12 +181,54 @@ int exec_file(gs_ctx *ctx, const char *path)
     if (ctx->depth >= MAX_SOURCE_DEPTH)
         return cmd_fail(ctx, "'%s': command files nest deeper than %d (does it source itself?)",
                         path, MAX_SOURCE_DEPTH);
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return cmd_fail(ctx, "cannot open '%s': %s", path, strerror(errno));
+    FILE *f;
+    int refused;
+    if (lex_open(path, LEX_SCRIPT_MAX, "command file", &f, &refused, &ctx->err) != GS_OK)
+        return GS_ERR;
     ctx->depth++;
-    int rc = exec_stream(ctx, f, path);
+    int rc = exec_reader(ctx, f, path, LEX_SCRIPT_MAX);
     ctx->depth--;
     fclose(f);
+    return rc;
+}
+
+int exec_script(gs_ctx *ctx, const char *path)
+{
+    FILE *f;
+    int refused;
+    if (lex_open(path, LEX_SCRIPT_MAX, "command file", &f, &refused, &ctx->err) != GS_OK) {
+        exec_report(ctx);
+        ctx->failures++;
+        return refused ? 1 : 2;
+    }
+    ctx->depth = 1;
+    exec_reader(ctx, f, path, LEX_SCRIPT_MAX);
+    ctx->depth = 0;
+    fclose(f);
+    return 0;
+}
+
+int exec_lines(gs_ctx *ctx, int n, char *const *lines)
+{
+    /* the runs of every line, so that progress says "run 2/3" across them */
+    int runs = 0;
+    for (int i = 0; i < n; i++) {
+        lex_line l;
+        gs_err e;
+        if (lex_split(lines[i], NULL, &l, &e) == GS_OK) {
+            runs += runs_in(&l);
+            lex_free(&l);
+        }
+    }
+    ctx->runs_total = runs;
+    ctx->runs_done = 0;
+    int rc = GS_OK;
+    for (int i = 0; i < n && !ctx->quit; i++) {
+        if (exec_line(ctx, lines[i]) != GS_OK) {
+            rc = GS_ERR;
+            if (gs_interrupted || params_int(&ctx->session->params, P_ONERROR) == 0)
+                break;
+        }
+    }
     return rc;
 }

@@ -1,8 +1,13 @@
 /* lexer.c - see lexer.h */
+#define _POSIX_C_SOURCE 200809L
 #include "lexer.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 typedef struct buf {
     char *s;
@@ -177,4 +182,111 @@ void lex_quote(const char *word, char *out, size_t n)
             out[k++] = '"';
     }
     out[k] = '\0';
+}
+
+/* ---- bounded reading ---------------------------------------------------- */
+
+int lex_open(const char *path, size_t max_total, const char *what, FILE **out, int *refused, gs_err *e)
+{
+    *out = NULL;
+    *refused = 0;
+    /* O_NONBLOCK: a FIFO's open does not wait for a writer */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0)
+        return gs_fail(e, "cannot open '%s': %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        int er = errno;
+        close(fd);
+        return gs_fail(e, "cannot open '%s': %s", path, strerror(er));
+    }
+    *refused = 1;
+    if (S_ISDIR(st.st_mode)) {
+        close(fd);
+        return gs_fail(e, "'%s' is a directory, not a %s", path, what);
+    }
+    if (S_ISREG(st.st_mode) && max_total && (unsigned long long)st.st_size > max_total) {
+        close(fd);
+        return gs_fail(e, "'%s' is %lld bytes, more than the %zu a %s may hold", path, (long long)st.st_size,
+                       max_total, what);
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl >= 0)
+        fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        int er = errno;
+        close(fd);
+        *refused = 0;
+        return gs_fail(e, "cannot open '%s': %s", path, strerror(er));
+    }
+    *refused = 0;
+    *out = f;
+    return GS_OK;
+}
+
+void lex_reader_init(lex_reader *r, FILE *f, size_t max_total)
+{
+    memset(r, 0, sizeof *r);
+    r->f = f;
+    r->max_line = LEX_LINE_MAX;
+    r->max_total = max_total;
+}
+
+void lex_reader_free(lex_reader *r)
+{
+    free(r->line);
+    r->line = NULL;
+    r->cap = 0;
+}
+
+int lex_read_line(lex_reader *r, gs_err *e)
+{
+    size_t n = 0;
+    int c;
+    r->complete = 0;
+    if (!r->line) {
+        r->cap = 256;
+        r->line = malloc(r->cap);
+        if (!r->line)
+            return gs_fail(e, "out of memory");
+    }
+    r->line[0] = '\0';
+    errno = 0;
+    while ((c = getc(r->f)) != EOF) {
+        if (n == 0)
+            r->lineno++;
+        if (n + 1 >= r->max_line) {
+            r->line[n] = '\0';
+            return gs_fail(e, "this line is longer than %zu bytes, the most a line may hold", r->max_line - 1);
+        }
+        if (r->max_total && ++r->total > r->max_total)
+            return gs_fail(e, "the input goes on past %zu bytes, the most it may hold", r->max_total);
+        if (c == '\0') {
+            r->line[n] = '\0';
+            return gs_fail(e, "a NUL byte at column %zu: command files and sessions are text "
+                           "(nothing after it would be read)", n + 1);
+        }
+        if (n + 2 > r->cap) {
+            size_t cap = 2 * r->cap;
+            char *l = realloc(r->line, cap);
+            if (!l)
+                return gs_fail(e, "out of memory");
+            r->line = l;
+            r->cap = cap;
+        }
+        r->line[n++] = (char)c;
+        if (c == '\n') {
+            r->complete = 1;
+            break;
+        }
+    }
+    r->line[n] = '\0';
+    if (c == EOF && ferror(r->f)) {
+        int er = errno;
+        clearerr(r->f);
+        errno = er;
+        return gs_fail(e, "cannot read: %s", strerror(er ? er : EIO));
+    }
+    return n > 0;
 }

@@ -33,13 +33,16 @@ static const char help_text[] =
     "  gearscope                 interactive shell (commands from a pipe when stdin\n"
     "                            is not a terminal: no prompt, no history)\n"
     "  gearscope FILE.gsc [ARGS] run a command file ($1..$9 are ARGS), then exit\n"
-    "  gearscope -c 'CMD; CMD'   run commands, then exit\n"
+    "  gearscope -c 'CMD; CMD'   run commands, then exit; -c may be repeated: the\n"
+    "                            lines run in order, as a script's lines (an error\n"
+    "                            stops the rest unless onerror is continue)\n"
     "  gearscope -i FILE.gsc [ARGS]  run a command file, then stay interactive\n"
     "  gearscope --tui           the full-screen dashboard\n"
     "  -q                        no greeting at the prompt\n"
     "  --help, --version         this text; the version\n"
     "\n"
     "Exit status: 0 success, 1 a command failed, 2 usage error.\n"
+    "Ctrl-C in a script or -c stops the run and the rest of the commands (status 1).\n"
     "Inside, 'help' lists the commands.  The whole manual: 'man gearscope' once\n"
     "installed (make install), 'man -l man/gearscope.1' in the source tree.\n";
 
@@ -51,10 +54,18 @@ static int usage_error(const char *fmt, const char *arg)
     return 2;
 }
 
+static char **commands;     /* each -c, in order (static: reachable on every way out) */
+
 int main(int argc, char **argv)
 {
     int quiet = 0, tui = 0;
-    const char *commands = NULL, *then_interactive = NULL, *script = NULL;
+    const char *then_interactive = NULL, *script = NULL;
+    commands = calloc((size_t)argc, sizeof *commands);
+    int ncommands = 0;
+    if (!commands) {
+        fprintf(stderr, "gearscope: out of memory\n");
+        return 1;
+    }
     int first_arg = argc;
 
     setlocale(LC_CTYPE, "");      /* readline's multibyte input; numbers stay C */
@@ -69,7 +80,7 @@ int main(int argc, char **argv)
                 return usage_error(!strcmp(a, "-c") ? "-c needs commands, as in -c 'show ecc'"
                                                     : "-i needs a command FILE", "");
             if (!strcmp(a, "-c")) {
-                commands = argv[++i];
+                commands[ncommands++] = argv[++i];
             } else {
                 /* the words after the file are its arguments, as for a script */
                 then_interactive = argv[++i];
@@ -98,7 +109,7 @@ int main(int argc, char **argv)
             break;
         }
     }
-    if ((commands != NULL) + (then_interactive != NULL) + (script != NULL) + tui > 1)
+    if ((ncommands > 0) + (then_interactive != NULL) + (script != NULL) + tui > 1)
         return usage_error("-c, -i, --tui and a script FILE%s exclude each other", "");
     if (tui) {
         char why[256];
@@ -123,27 +134,20 @@ int main(int argc, char **argv)
         int r = tui_run(&ctx, 0);
         session_free(&session);
         analysis_cleanup();
+        free(commands);
         return r == TUI_LEFT ? 0 : 1;
     }
     if (script || then_interactive) {
         const char *path = script ? script : then_interactive;
-        FILE *f = fopen(path, "r");
-        if (!f) {
-            fprintf(stderr, "gearscope: cannot open '%s': %s\n", path, strerror(errno));
-            rc = 2;
-            goto done;
-        }
         ctx.args.argc = argc - first_arg;
         ctx.args.argv = argv + first_arg;
-        ctx.depth = 1;
-        exec_stream(&ctx, f, path);
-        ctx.depth = 0;
-        fclose(f);
+        /* 2: it cannot be opened; 1: refused (a directory, too large) */
+        rc = exec_script(&ctx, path);
         ctx.args.argc = 0;
-        if (script || ctx.quit)
+        if (rc || script || ctx.quit)
             goto done;
-    } else if (commands) {
-        exec_line(&ctx, commands);
+    } else if (ncommands) {
+        exec_lines(&ctx, ncommands, commands);
         goto done;
     }
 
@@ -152,12 +156,14 @@ int main(int argc, char **argv)
         shell_run(&ctx, quiet);
         session_free(&session);
         analysis_cleanup();
+        free(commands);
         return ctx.terminated ? 1 : 0;
     }
     exec_stream(&ctx, stdin, "<stdin>");
 done:
     if (rc == 0)
         rc = ctx.failures ? 1 : 0;
+    free(commands);
     session_free(&session);
     analysis_cleanup();
     return rc;

@@ -2,6 +2,7 @@
 #include "params.h"
 #include "strutil.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -152,6 +153,12 @@ static void range_phrase(const param_def *d, char *buf, size_t n)
 static int parse_number(const param_def *d, const char *text, double *si, gs_err *e)
 {
     double v;
+    if (number_beyond_range(text)) {
+        /* 1e999: past the largest double, so past any range, said as typed */
+        char range[96];
+        range_phrase(d, range, sizeof range);
+        return gs_fail(e, "%s must be %s, got %s", d->name, range, text);
+    }
     if (quantity_parse(text, d->kind, d->unit, d->name, &v, e) != GS_OK)
         return GS_ERR;
     double f = factor_of(d);
@@ -186,13 +193,18 @@ int param_parse(param_id id, const char *text, param_value *out, gs_err *e)
         double x;
         const char *unit;
         char *end;
+        errno = 0;
         long k = strtol(text, &end, 10);
-        if (number_split(text, &x, &unit) != GS_OK || *unit)
-            return gs_fail(e, "%s takes a whole number, got '%s'", d->name, text);
+        int overflow = errno == ERANGE;
         if (*end != '\0' || end == text)
             return gs_fail(e, "%s takes a whole number, got '%s'", d->name, text);
-        if (k < d->min || k > d->max) {
+        if (!overflow && (number_split(text, &x, &unit) != GS_OK || *unit))
+            return gs_fail(e, "%s takes a whole number, got '%s'", d->name, text);
+        if (overflow || k < d->min || k > d->max) {
+            /* beyond a long the number is said as typed, never as LONG_MAX */
             range_phrase(d, buf, sizeof buf);
+            if (overflow)
+                return gs_fail(e, "%s must be %s, got %s", d->name, buf, text);
             return gs_fail(e, "%s must be %s, got %ld", d->name, buf, k);
         }
         v.num = (double)k;

@@ -181,6 +181,7 @@ int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e)
         snprintf(line, sizeof line, "set %s %s", d->name, quoted);
         fprintf(m, "%-32s # %s\n", line, d->help);
     }
+    fprintf(m, "\n" SESSION_END "\n");
     if (fclose(m) != 0) {
         free(text);
         return gs_fail(e, "out of memory");
@@ -190,19 +191,60 @@ int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e)
     return rc;
 }
 
+/* The end marker save writes last: a file without it is cut short. */
+static int is_end_marker(const char *line)
+{
+    size_t l = strlen(SESSION_END);
+    if (strncmp(line, SESSION_END, l) != 0)
+        return 0;
+    for (line += l; *line; line++)
+        if (*line != ' ' && *line != '\t' && *line != '\r' && *line != '\n')
+            return 0;
+    return 1;
+}
+
+static int blank_line(const char *line)
+{
+    for (; *line; line++)
+        if (*line != ' ' && *line != '\t' && *line != '\r' && *line != '\n')
+            return 0;
+    return 1;
+}
+
 int session_load(const char *path, gs_params *out, gs_err *e)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return gs_fail(e, "cannot open '%s': %s", path, strerror(errno));
+    FILE *f;
+    int refused;
+    if (lex_open(path, LEX_SESSION_MAX, "session file", &f, &refused, e) != GS_OK)
+        return GS_ERR;
     gs_params p;
     params_defaults(&p);
-    char *line = NULL;
-    size_t cap = 0;
-    int lineno = 0, rc = GS_OK;
+    lex_reader rd;
+    lex_reader_init(&rd, f, LEX_SESSION_MAX);
+    int rc = GS_OK, got, ended = 0;
     gs_err le;
-    while (rc == GS_OK && getline(&line, &cap, f) >= 0) {
-        lineno++;
+    while (rc == GS_OK && (got = lex_read_line(&rd, &le)) != 0) {
+        int lineno = rd.lineno;
+        if (got < 0) {
+            rc = gs_fail(e, "%s:%d: %s", path, lineno, le.msg);
+            break;
+        }
+        const char *line = rd.line;
+        if (lineno == 1 && strncmp(line, SESSION_MAGIC, strlen(SESSION_MAGIC)) != 0) {
+            rc = gs_fail(e, "%s:1: not a gearscope session: the first line must be '" SESSION_MAGIC
+                         " ...', as save writes it", path);
+            break;
+        }
+        if (ended) {
+            if (!blank_line(line))
+                rc = gs_fail(e, "%s:%d: a line after '" SESSION_END "', which ends a session file", path,
+                             lineno);
+            continue;
+        }
+        if (is_end_marker(line)) {
+            ended = 1;
+            continue;
+        }
         lex_line l;
         if (lex_split(line, NULL, &l, &le) != GS_OK) {
             rc = gs_fail(e, "%s:%d: %s", path, lineno, le.msg);
@@ -225,10 +267,15 @@ int session_load(const char *path, gs_params *out, gs_err *e)
         }
         lex_free(&l);
     }
-    if (rc == GS_OK && ferror(f))
-        rc = gs_fail(e, "cannot read '%s': %s", path, strerror(errno));
-    free(line);
+    int lines = rd.lineno;
+    lex_reader_free(&rd);
     fclose(f);
+    if (rc == GS_OK && lines == 0)
+        rc = gs_fail(e, "%s: empty, not a gearscope session (save writes '" SESSION_MAGIC
+                     " ...' first and '" SESSION_END "' last)", path);
+    else if (rc == GS_OK && !ended)
+        rc = gs_fail(e, "%s: cut short: it ends at line %d without '" SESSION_END "', the last line save "
+                     "writes (nothing loaded)", path, lines);
     if (rc == GS_OK && gearbox_check(&p, &le) != GS_OK)
         rc = gs_fail(e, "%s: %s", path, le.msg);
     if (rc == GS_OK)

@@ -20,6 +20,7 @@
 #include "views.h"
 
 #define SESSION_MAGIC "# gearscope session"
+#define SESSION_END "# end of session"     /* save's last line: without it a file is cut short */
 #define SESSION_SETS_MAX 16
 
 typedef struct gs_session {
@@ -52,8 +53,10 @@ int params_apply_words(gs_params *p, int argc, char *const *words, gs_err *e);
 int session_save(const gs_params *p, const char *path, int overwrite, gs_err *e);
 
 /* Read a session file into *out: defaults, then each `set` line, then the
- * cross-parameter checks.  Only `set` lines, blank lines and comments are
- * allowed.  On error the message starts with "FILE:LINE: " and *out is
+ * cross-parameter checks.  The first line must be the header (SESSION_MAGIC)
+ * and the last SESSION_END (a file without it is cut short); only `set`
+ * lines, blank lines and comments between them; reads are bounded
+ * (LEX_SESSION_MAX bytes, LEX_LINE_MAX a line, no NUL).  On error the message starts with "FILE:LINE: " and *out is
  * untouched. */
 int session_load(const char *path, gs_params *out, gs_err *e);
 

@@ -94,7 +94,9 @@ int number_split(const char *text, double *number, const char **unit)
     char *end;
     errno = 0;
     double v = strtod(p, &end);
-    if (end == p || errno == ERANGE || !isfinite(v))
+    /* past the largest double is refused (number_beyond_range says so);
+     * below the smallest (1e-400) reads as the nearest double, 0 */
+    if (end == p || !isfinite(v))
         return GS_ERR;
     for (const char *q = p; q < end; q++)
         if (*q == 'x' || *q == 'X')
@@ -106,12 +108,28 @@ int number_split(const char *text, double *number, const char **unit)
     return GS_OK;
 }
 
+int number_beyond_range(const char *text)
+{
+    const char *p = text;
+    if (!(*p == '-' || *p == '+' || *p == '.' || (*p >= '0' && *p <= '9')))
+        return 0;
+    for (const char *q = p; *q && *q != ' '; q++)
+        if (*q == 'x' || *q == 'X')
+            return 0;
+    char *end;
+    errno = 0;
+    double v = strtod(p, &end);
+    return end != p && errno == ERANGE && isinf(v);
+}
+
 int quantity_parse(const char *text, quantity_kind kind,
                    const char *display_unit, const char *what,
                    double *si, gs_err *e)
 {
     double v, f = 1;
     const char *unit;
+    if (number_beyond_range(text))
+        return gs_fail(e, "%s: %s is beyond the largest number gearscope can hold (about 1.8e308)", what, text);
     if (number_split(text, &v, &unit) != GS_OK) {
         if (kind == Q_NONE)
             return gs_fail(e, "%s takes a number, got '%s'", what, text);

@@ -52,6 +52,10 @@ int quantity_parse(const char *text, quantity_kind kind,
  * 'x'"); `unit` only names what the number is in ("" for none). */
 int positive_parse(const char *text, const char *what, const char *unit, double *out, gs_err *e);
 
+/* Does text start with a decimal number too large for a double (1e999,
+ * -1e400)?  Its message then says the number as typed, never inf. */
+int number_beyond_range(const char *text);
+
 /* Split "50um" into its number and unit text.  Returns GS_ERR when the text
  * does not start with a number; *unit points into text (may be ""). */
 int number_split(const char *text, double *number, const char **unit);
