@@ -19,8 +19,11 @@ static int do_load(gs_ctx *ctx, int argc, lex_word *argv)
 const command_def cmd_load = {
     "load", do_load, "load FILE",
     "replace the session's parameters with those of a session file",
-    "Reads a session file written by save (or by hand): comments and set\n"
-    "lines only.  Parameters the file does not name take their defaults, so\n"
+    "Reads a session file written by save (or by hand): its first line the\n"
+    "header '# gearscope session', its last '# end of session' (a file\n"
+    "without it is cut short and refused), comments and set lines between.\n"
+    "At most 1 MiB, 64 KiB a line, no NUL byte; a directory is refused.\n"
+    "Parameters the file does not name take their defaults, so\n"
     "a session loads the same whatever came before.  The whole file is\n"
     "checked first; on any error the message names FILE:LINE and the\n"
     "session is left exactly as it was.  The session takes the file's base\n"
@@ -77,7 +80,9 @@ const command_def cmd_source = {
     "run a command file",
     "Runs the commands of FILE (a .gsc script) as if typed, with $1..$9\n"
     "standing for ARGS and $0 for FILE.  An error reports FILE:LINE and stops\n"
-    "the file, unless onerror is continue.",
+    "the file, unless onerror is continue; Ctrl-C stops it.  A command file\n"
+    "holds at most 16 MiB, 64 KiB a line, and no NUL byte; a directory is\n"
+    "refused; a FIFO with no writer reads as empty (never waited on).",
     COMPLETE_FILE,
     0,
     NULL, NULL, NULL,
