@@ -128,8 +128,6 @@ int quantity_parse(const char *text, quantity_kind kind,
 {
     double v, f = 1;
     const char *unit;
-    if (number_beyond_range(text))
-        return gs_fail(e, "%s: %s is beyond the largest number gearscope can hold (about 1.8e308)", what, text);
     if (number_split(text, &v, &unit) != GS_OK) {
         if (kind == Q_NONE)
             return gs_fail(e, "%s takes a number, got '%s'", what, text);
