@@ -159,7 +159,7 @@ void lex_quote(const char *word, char *out, size_t n)
 {
     int plain = word[0] != '\0';
     for (const char *c = word; *c; c++)
-        if (strchr(" \t\"\\;#=$", *c))
+        if (strchr(" \t\r\n\"\\;#=$", *c))   /* \r, \n end a word too */
             plain = 0;
     size_t k = 0;
     if (plain) {
