@@ -279,6 +279,27 @@ int param_parse(param_id id, const char *text, param_value *out, gs_err *e)
     return GS_OK;
 }
 
+/* The exact form of an SI value: the shortest number in the display unit
+ * that reads back as si, else (no decimal number times the unit's factor
+ * is si: 70.36398 Hz as rpm) the value in the kind's SI unit, whose factor
+ * is 1, with that unit written.  Returns 1 when the display unit is used. */
+static int format_exact_value(const param_def *d, double si, double f, char *buf, size_t n)
+{
+    static const char *const si_unit[Q_KIND_COUNT] = {
+        [Q_LENGTH] = "m", [Q_SPEED] = "rad/s", [Q_FREQ] = "Hz", [Q_TIME] = "s", [Q_ANGLE] = "rad",
+        [Q_MASS] = "kg", [Q_INERTIA] = "kgm^2", [Q_STIFFNESS] = "N/m", [Q_DAMPING] = "Ns/m",
+        [Q_TSTIFFNESS] = "Nm/rad", [Q_TDAMPING] = "Nms/rad", [Q_TORQUE] = "Nm", [Q_PRESSURE] = "Pa",
+        [Q_MEMORY] = "B", [Q_RATIO] = "",   /* a bare ratio is a fraction */
+    };
+    format_exact_scaled(buf, n, si, f);
+    if (strtod(buf, NULL) * f == si || !si_unit[d->kind])
+        return 1;
+    char num[40];
+    format_exact(num, sizeof num, si);
+    snprintf(buf, n, "%s%s", num, si_unit[d->kind]);
+    return 0;
+}
+
 static void format_with(param_id id, const param_value *v, char *buf, size_t n, int exact)
 {
     const param_def *d = &table[id];
@@ -303,9 +324,11 @@ static void format_with(param_id id, const param_value *v, char *buf, size_t n, 
         }
         /* fall through */
     case T_DBL:
-        if (exact)
-            format_exact_scaled(a, sizeof a, v->num, f);
-        else
+        if (exact && !format_exact_value(d, v->num, f, a, sizeof a)) {
+            str_copy(buf, a, n);
+            return;
+        }
+        if (!exact)
             snprintf(a, sizeof a, "%g", v->num / f);
         snprintf(buf, n, "%s%s%s", a, d->unit[0] ? sep : "", d->unit);
         return;
@@ -315,8 +338,13 @@ static void format_with(param_id id, const param_value *v, char *buf, size_t n, 
             return;
         }
         if (exact) {
-            format_exact_scaled(a, sizeof a, v->lo, f);
-            format_exact_scaled(b, sizeof b, v->hi, f);
+            int da = format_exact_value(d, v->lo, f, a, sizeof a);
+            int db = format_exact_value(d, v->hi, f, b, sizeof b);
+            if (!da || !db) {
+                /* each end with its own unit: a bare first end would take the second's */
+                snprintf(buf, n, "%s%s:%s%s", a, da ? d->unit : "", b, db ? d->unit : "");
+                return;
+            }
         } else {
             snprintf(a, sizeof a, "%g", v->lo / f);
             snprintf(b, sizeof b, "%g", v->hi / f);
