@@ -21,8 +21,11 @@ LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
 LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.c=$(B)/unit/%.o)
+# the fuzz targets' entry points, replayed on fuzz/regress/ by the unit tests
+FUZZ_SRC := $(wildcard fuzz/fuzz_*.c)
+UNIT_FUZZ_OBJ := $(FUZZ_SRC:fuzz/%.c=$(B)/unit/%.o)
 
-.PHONY: all check demo bench gallery readme install uninstall clean deps
+.PHONY: all check demo bench gallery readme install uninstall clean deps fuzz
 all: gearscope man/gearscope.1
 
 deps:
@@ -31,6 +34,8 @@ deps:
 $(B)/%.o: src/%.c | $(B)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
 $(B)/unit/%.o: tests/unit/%.c | $(B)/unit
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Isrc -c -o $@ $<
+$(B)/unit/fuzz_%.o: fuzz/fuzz_%.c | $(B)/unit
 	$(CC) $(CPPFLAGS) $(CFLAGS) -Isrc -c -o $@ $<
 $(B) $(B)/unit:
 	mkdir -p $@
@@ -51,7 +56,7 @@ $(B)/libgearscope.a: $(LIB_OBJ)
 gearscope: $(B)/main.o $(B)/libgearscope.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(B)/unit_tests: $(UNIT_OBJ) $(B)/libgearscope.a
+$(B)/unit_tests: $(UNIT_OBJ) $(UNIT_FUZZ_OBJ) $(B)/libgearscope.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(B)/bench_%: bench/bench_%.c $(B)/libgearscope.a
@@ -97,7 +102,44 @@ uninstall:
 	rm -f $(BINDIR)/gearscope $(MANDIR)/gearscope.1
 	rm -rf $(DATADIR)
 
-clean:
-	rm -rf $(B) gearscope man/gearscope.1 tests/out
+# ---- fuzzing (docs/reliability.md, "Fuzzing"): one libFuzzer target per
+# surface (fuzz/fuzz_*.c), the library built with clang into $(FUZZ_B)/
+# under ASan and UBSan.  make fuzz FUZZ_S=N runs each target for N seconds
+# on its seeds (fuzz/seeds/T) and its growing corpus ($(FUZZ_B)/corpus/T);
+# a crash is left as $(FUZZ_B)/crash-T-* and stops the run with status 1.
+FUZZ_CC      ?= clang
+FUZZ_S       ?= 60
+FUZZ_B       := build-fuzz
+FUZZ_TARGETS := lexer exec quantity session csv mat wav uff
+FUZZ_CFLAGS  := -std=c11 -g -O1 -Wall -Wextra -MMD -MP -DGS_VERSION='"$(VERSION)"' -DHOT_CLONES= \
+                -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link -pthread
+FUZZ_LIB_OBJ := $(LIB_SRC:src/%.c=$(FUZZ_B)/%.o) $(FUZZ_SRC:fuzz/%.c=$(FUZZ_B)/%.o)
 
--include $(LIB_OBJ:.o=.d) $(B)/main.d $(UNIT_OBJ:.o=.d)
+$(FUZZ_B)/%.o: src/%.c | $(FUZZ_B)
+	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -c -o $@ $<
+$(FUZZ_B)/fuzz_%.o: fuzz/fuzz_%.c | $(FUZZ_B)
+	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -Isrc -c -o $@ $<
+$(FUZZ_B)/entry_%.o: fuzz/entry.c | $(FUZZ_B)
+	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -DFUZZ_TARGET=fuzz_$* -c -o $@ $<
+$(FUZZ_B)/fuzz-%: $(FUZZ_B)/entry_%.o $(FUZZ_LIB_OBJ)
+	$(FUZZ_CC) -fsanitize=fuzzer,address,undefined -pthread -o $@ $^ $(LDLIBS)
+$(FUZZ_B):
+	mkdir -p $@
+.SECONDARY: $(FUZZ_TARGETS:%=$(FUZZ_B)/entry_%.o)
+
+fuzz: $(FUZZ_TARGETS:%=$(FUZZ_B)/fuzz-%)
+	@for t in $(FUZZ_TARGETS); do \
+	    mkdir -p $(FUZZ_B)/corpus/$$t $(FUZZ_B)/scratch; \
+	    echo "fuzz $$t: $(FUZZ_S) s"; \
+	    ( cd $(FUZZ_B)/scratch && TMPDIR=$${TMPDIR:-/tmp} ../fuzz-$$t -max_total_time=$(FUZZ_S) -timeout=10 \
+	        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix=../crash-$$t- \
+	        $$(test -f ../../fuzz/$$t.dict && echo -dict=../../fuzz/$$t.dict) \
+	        ../corpus/$$t ../../fuzz/seeds/$$t ) > $(FUZZ_B)/$$t.log 2>&1; rc=$$?; \
+	    grep -E '^#[0-9]+.*(DONE|pulse)|stat::number_of_executed_units|stat::peak_rss' $(FUZZ_B)/$$t.log | tail -3; \
+	    if [ $$rc -ne 0 ]; then echo "fuzz $$t: failed (status $$rc), see $(FUZZ_B)/$$t.log"; exit 1; fi; \
+	done
+
+clean:
+	rm -rf $(B) $(FUZZ_B) gearscope man/gearscope.1 tests/out
+
+-include $(LIB_OBJ:.o=.d) $(B)/main.d $(UNIT_OBJ:.o=.d) $(UNIT_FUZZ_OBJ:.o=.d) $(wildcard $(FUZZ_B)/*.d)
