@@ -51,32 +51,12 @@ int command_choice_group(const command_def *c, int i, const opt_def **opts, char
     return i;
 }
 
-/* A message is one line: control characters a user typed into a quoted
- * word (a newline, ESC ...) and that the message quotes back are shown as
- * \n, \r, \t or \xNN, never sent raw to the terminal or the log. */
-static void one_line(char *msg, size_t size)
-{
-    char out[sizeof ((gs_err *)0)->msg];
-    size_t k = 0;
-    for (const unsigned char *c = (const unsigned char *)msg; *c && k + 5 < sizeof out; c++) {
-        if (*c >= 0x20 && *c != 0x7f)
-            out[k++] = (char)*c;
-        else if (*c == '\n' || *c == '\r' || *c == '\t')
-            k += (size_t)snprintf(out + k, sizeof out - k, "\\%c", *c == '\n' ? 'n' : *c == '\r' ? 'r' : 't');
-        else
-            k += (size_t)snprintf(out + k, sizeof out - k, "\\x%02x", *c);
-    }
-    out[k] = '\0';
-    str_copy(msg, out, size);
-}
-
 int cmd_fail(gs_ctx *ctx, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(ctx->err.msg, sizeof ctx->err.msg, fmt, ap);
     va_end(ap);
-    one_line(ctx->err.msg, sizeof ctx->err.msg);
     return GS_ERR;
 }
 
@@ -84,6 +64,5 @@ int cmd_fail_err(gs_ctx *ctx, const gs_err *e)
 {
     if (e != &ctx->err)
         str_copy(ctx->err.msg, e->msg, sizeof ctx->err.msg);
-    one_line(ctx->err.msg, sizeof ctx->err.msg);
     return GS_ERR;
 }

@@ -1,6 +1,7 @@
 /* exec.c - see exec.h */
 #define _POSIX_C_SOURCE 200809L
 #include "exec.h"
+#include "strutil.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@ void exec_report(gs_ctx *ctx)
 {
     if (ctx->err.msg[0] == '\0')
         return;
+    str_one_line(ctx->err.msg, sizeof ctx->err.msg);     /* a quoted newline or ESC shown, not sent */
     fflush(ctx->out);
     if (ctx->interactive && !ctx->src)
         fprintf(ctx->err_out, "error: %s\n", ctx->err.msg);

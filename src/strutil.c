@@ -90,3 +90,19 @@ void format_exact(char *buf, size_t n, double v)
             return;
     }
 }
+
+void str_one_line(char *s, size_t n)
+{
+    char out[1024];
+    size_t k = 0;
+    for (const unsigned char *c = (const unsigned char *)s; *c && k + 5 < sizeof out; c++) {
+        if (*c >= 0x20 && *c != 0x7f)
+            out[k++] = (char)*c;
+        else if (*c == '\n' || *c == '\r' || *c == '\t')
+            k += (size_t)snprintf(out + k, sizeof out - k, "\\%c", *c == '\n' ? 'n' : *c == '\r' ? 'r' : 't');
+        else
+            k += (size_t)snprintf(out + k, sizeof out - k, "\\x%02x", *c);
+    }
+    out[k] = '\0';
+    str_copy(s, out, n);
+}

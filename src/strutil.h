@@ -24,4 +24,9 @@ void format_exact(char *buf, size_t n, double v);
  * unit that reads back as the SI value si). */
 void format_exact_scaled(char *buf, size_t n, double si, double factor);
 
+/* Make a message one line in place: control characters (a newline, a tab,
+ * ESC ...) that it quotes from what a user typed become \n, \t, \r or
+ * \xNN, cut to n - 1 bytes. */
+void str_one_line(char *s, size_t n);
+
 #endif
