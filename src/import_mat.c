@@ -102,9 +102,14 @@ static int v5_truncated(const char *path, gs_err *e)
         return GS_OK;
     unsigned char h[128], tag[8];
     int rc = GS_OK;
-    if (fread(h, 1, 128, f) == 128 && !memcmp(h, "MATLAB 5.0", 10) && fseek(f, 0, SEEK_END) == 0) {
+    /* level 5 as matio tells it: version 0x0100 and the endian mark at
+     * bytes 124..127 (the descriptive text before them is free: gearscope's
+     * own exports say "gearscope ... export") */
+    int got = fread(h, 1, 128, f) == 128;
+    int big = got && h[124] == 0x01 && h[125] == 0x00 && h[126] == 'M' && h[127] == 'I';
+    int little = got && h[124] == 0x00 && h[125] == 0x01 && h[126] == 'I' && h[127] == 'M';
+    if ((little || big) && fseek(f, 0, SEEK_END) == 0) {
         long long size = ftell(f), p = 128;
-        int big = h[126] == 'M' && h[127] == 'I';
         while (p + 8 <= size && rc == GS_OK) {
             if (fseek(f, (long)p, SEEK_SET) != 0 || fread(tag, 1, 8, f) != 8)
                 break;
