@@ -106,16 +106,33 @@ int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err 
         rc = gs_fail(e, "'%s' has %zu channels, more than the %d a set holds", path, ch, SIGSET_COLS_MAX);
     else if (n < 2)
         rc = gs_fail(e, "'%s' holds %zu frames; a signal needs at least 2 samples", path, n);
-    double *inter = rc == GS_OK ? malloc(n * ch * sizeof *inter) : NULL;
-    if (rc == GS_OK && !inter)
-        rc = gs_fail(e, "out of memory for %zu frames of %zu channels", n, ch);
-    if (rc == GS_OK) {
+    /* read as the frames come, not into a buffer of the header's count: a
+     * header (a FLAC's STREAMINFO) may claim any number of frames, and
+     * n * ch * 8 may not even fit a size_t */
+    double *inter = NULL;
+    size_t cap = 0, got = 0;
+    if (rc == GS_OK)
         sf_command(f, SFC_SET_NORM_DOUBLE, NULL, SF_TRUE);
-        sf_count_t got = sf_readf_double(f, inter, (sf_count_t)n);
-        if (got != (sf_count_t)n)
-            rc = gs_fail(e, "'%s' is truncated or damaged: %lld of its %zu frames could be read", path,
-                         (long long)got, n);
+    while (rc == GS_OK && got < n) {
+        if (got == cap) {
+            size_t want = cap ? 2 * cap : 65536;
+            if (want > n)
+                want = n;
+            double *b = want <= SIZE_MAX / sizeof *inter / ch ? realloc(inter, want * ch * sizeof *inter) : NULL;
+            if (!b) {
+                rc = gs_fail(e, "out of memory for %zu frames of %zu channels", want, ch);
+                break;
+            }
+            inter = b;
+            cap = want;
+        }
+        sf_count_t k = sf_readf_double(f, inter + got * ch, (sf_count_t)(cap - got));
+        if (k <= 0)
+            break;
+        got += (size_t)k;
     }
+    if (rc == GS_OK && got != n)
+        rc = gs_fail(e, "'%s' is truncated or damaged: %zu of its %zu frames could be read", path, got, n);
     const char *comment = sf_get_string(f, SF_STR_COMMENT);
     char fullscale[64] = "", names[600] = "", units[400] = "";
     double scale = 1;

@@ -2,7 +2,10 @@
  * fuzz/regress/TARGET/, run again through that target's entry point
  * (fuzz/fuzz.h): the target's invariants hold (a broken one aborts the
  * test program, which run.sh counts as a failure) and what the surface
- * said equals the input's .said file exactly.  GS_FUZZ_SAID=write writes
+ * said equals the input's .said file exactly.  Each input runs with at most
+ * 8 GB of address space (not under ASan, which reserves more), so one that
+ * makes the allocator ask for more than that fails here as it did in the
+ * fuzzer (there: -rss_limit_mb=2048).  GS_FUZZ_SAID=write writes
  * the .said files instead (after a deliberate change of a message). */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
@@ -11,6 +14,7 @@
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 static char *slurp(const char *path, size_t *n)
 {
@@ -68,7 +72,19 @@ void test_fuzz_regress(void)
                 check_true(0, label);
                 continue;
             }
+#ifndef __SANITIZE_ADDRESS__
+            struct rlimit old, lim;
+            int limited = getrlimit(RLIMIT_AS, &old) == 0;
+            lim = old;
+            lim.rlim_cur = (rlim_t)8 << 30;
+            if (limited && (old.rlim_max == RLIM_INFINITY || old.rlim_max > lim.rlim_cur))
+                limited = setrlimit(RLIMIT_AS, &lim) == 0;
+#endif
             t->run((const uint8_t *)input, n);
+#ifndef __SANITIZE_ADDRESS__
+            if (limited)
+                setrlimit(RLIMIT_AS, &old);
+#endif
             free(input);
             total++;
             if (write) {
