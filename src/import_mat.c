@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 
 static int numeric_class(enum matio_classes c)
@@ -137,6 +138,8 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
     import_matio_quiet();
     if (v5_truncated(path, e) != GS_OK)
         return GS_ERR;
+    struct stat st;
+    size_t fsize = stat(path, &st) == 0 && st.st_size > 0 ? (size_t)st.st_size : 0;
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
     if (!mat)
         return gs_fail(e, "'%s' is not a MAT-file that matio can read (v4, v5, v7 or v7.3)", path);
@@ -173,7 +176,14 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
         } else if (!sigset_name_ok(name))
             import_list_add(info->unused, sizeof info->unused, "%s (not a signal name: at most %d letters, "
                             "digits or _)", name, SIGSET_NAME_MAX - 1);
-        else if (nnames < MAX_VARS)
+        else if (count_of(v) / 1032 > fsize) {
+            /* deflate packs at most 1032 bytes into one: more samples than
+             * that cannot be in the file, and matio would allocate them */
+            rc = gs_fail(e, "'%s' is damaged: variable '%s' claims %zu samples, more than a file of %lld bytes "
+                         "can hold", path, name, count_of(v), (long long)fsize);
+            Mat_VarFree(v);
+            break;
+        } else if (nnames < MAX_VARS)
             str_copy(names[nnames++], name, sizeof names[0]);
         Mat_VarFree(v);
     }
