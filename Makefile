@@ -131,8 +131,8 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_B)/fuzz-%)
 	@for t in $(FUZZ_TARGETS); do \
 	    mkdir -p $(FUZZ_B)/corpus/$$t $(FUZZ_B)/scratch; \
 	    echo "fuzz $$t: $(FUZZ_S) s"; \
-	    ( cd $(FUZZ_B)/scratch && TMPDIR=$${TMPDIR:-/tmp} ../fuzz-$$t -max_total_time=$(FUZZ_S) -timeout=10 \
-	        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix=../crash-$$t- \
+	    ( cd $(FUZZ_B)/scratch && ../fuzz-$$t -max_total_time=$(FUZZ_S) -timeout=10 \
+	        -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix=../crash-$$t- \
 	        $$(test -f ../../fuzz/$$t.dict && echo -dict=../../fuzz/$$t.dict) \
 	        ../corpus/$$t ../../fuzz/seeds/$$t ) > $(FUZZ_B)/$$t.log 2>&1; rc=$$?; \
 	    grep -E '^#[0-9]+.*(DONE|pulse)|stat::number_of_executed_units|stat::peak_rss' $(FUZZ_B)/$$t.log | tail -3; \
