@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 
 static int numeric_class(enum matio_classes c)
@@ -102,9 +103,14 @@ static int v5_truncated(const char *path, gs_err *e)
         return GS_OK;
     unsigned char h[128], tag[8];
     int rc = GS_OK;
-    if (fread(h, 1, 128, f) == 128 && !memcmp(h, "MATLAB 5.0", 10) && fseek(f, 0, SEEK_END) == 0) {
+    /* level 5 as matio tells it: version 0x0100 and the endian mark at
+     * bytes 124..127 (the descriptive text before them is free: gearscope's
+     * own exports say "gearscope ... export") */
+    int got = fread(h, 1, 128, f) == 128;
+    int big = got && h[124] == 0x01 && h[125] == 0x00 && h[126] == 'M' && h[127] == 'I';
+    int little = got && h[124] == 0x00 && h[125] == 0x01 && h[126] == 'I' && h[127] == 'M';
+    if ((little || big) && fseek(f, 0, SEEK_END) == 0) {
         long long size = ftell(f), p = 128;
-        int big = h[126] == 'M' && h[127] == 'I';
         while (p + 8 <= size && rc == GS_OK) {
             if (fseek(f, (long)p, SEEK_SET) != 0 || fread(tag, 1, 8, f) != 8)
                 break;
@@ -127,10 +133,49 @@ static int v5_truncated(const char *path, gs_err *e)
     return rc;
 }
 
+/* A level 4 file starts with five int32 (type, rows, columns, imaginary,
+ * name length), in the byte order whose type is a valid MOPT (<= 4052);
+ * matio allocates the name's length in Mat_Open, so a length beyond the
+ * file is refused here (a 23-byte file claimed 1.9 GB). */
+static int v4_damaged(const char *path, size_t fsize, gs_err *e)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return GS_OK;
+    unsigned char h[128];
+    size_t got = fread(h, 1, sizeof h, f);
+    fclose(f);
+    if (got < 20 || (got >= 128 && ((h[126] == 'I' && h[127] == 'M') || (h[126] == 'M' && h[127] == 'I'))))
+        return GS_OK;   /* level 5 or 7.3: not ours to check here */
+    int typed = 0, fits = 0;
+    uint32_t claimed = 0;
+    for (int big = 0; big < 2; big++) {
+        uint32_t w[5];
+        for (int i = 0; i < 5; i++) {
+            const unsigned char *b = h + 4 * i;
+            w[i] = big ? (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]
+                       : (uint32_t)b[3] << 24 | (uint32_t)b[2] << 16 | (uint32_t)b[1] << 8 | b[0];
+        }
+        if (w[0] <= 4052) {     /* a type in this byte order: does its name fit? */
+            if (!typed++)
+                claimed = w[4];
+            fits |= w[4] <= fsize - 20;
+        }
+    }
+    if (typed && !fits)
+        return gs_fail(e, "'%s' is damaged: its MAT v4 header names a variable of %u bytes, the file has %zu",
+                       path, (unsigned)claimed, fsize);
+    return GS_OK;
+}
+
 int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err *e)
 {
     import_matio_quiet();
     if (v5_truncated(path, e) != GS_OK)
+        return GS_ERR;
+    struct stat st;
+    size_t fsize = stat(path, &st) == 0 && st.st_size > 0 ? (size_t)st.st_size : 0;
+    if (v4_damaged(path, fsize, e) != GS_OK)
         return GS_ERR;
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
     if (!mat)
@@ -168,7 +213,14 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
         } else if (!sigset_name_ok(name))
             import_list_add(info->unused, sizeof info->unused, "%s (not a signal name: at most %d letters, "
                             "digits or _)", name, SIGSET_NAME_MAX - 1);
-        else if (nnames < MAX_VARS)
+        else if (count_of(v) / 1032 > fsize) {
+            /* deflate packs at most 1032 bytes into one: more samples than
+             * that cannot be in the file, and matio would allocate them */
+            rc = gs_fail(e, "'%s' is damaged: variable '%s' claims %zu samples, more than a file of %lld bytes "
+                         "can hold", path, name, count_of(v), (long long)fsize);
+            Mat_VarFree(v);
+            break;
+        } else if (nnames < MAX_VARS)
             str_copy(names[nnames++], name, sizeof names[0]);
         Mat_VarFree(v);
     }
