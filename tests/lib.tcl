@@ -3,6 +3,18 @@
 # them.  GS_TMP is a fresh scratch directory per test file.
 set testdir [file dirname [file normalize [info script]]]
 set gs [file join [file dirname $testdir] gearscope]
+# make check-sanitize points the suite at an instrumented build (GS_BIN) that
+# runs a few times slower; GS_SLOW scales every expect timeout, the ones a
+# test sets itself too (a write trace on ::timeout), by that factor
+if {[info exists env(GS_BIN)]} { set gs [file normalize $env(GS_BIN)] }
+set gs_slow 1
+if {[info exists env(GS_SLOW)]} { set gs_slow $env(GS_SLOW) }
+proc gs_scale_timeout {args} {
+    if {$::gs_slow != 1 && [string is integer -strict $::timeout] && $::timeout > 0} {
+        set ::timeout [expr {int(ceil($::timeout * $::gs_slow))}]
+    }
+}
+trace add variable ::timeout write gs_scale_timeout
 set tmp $env(GS_TMP)
 set env(INPUTRC) [file join $testdir inputrc]
 set env(GEARSCOPE_HISTORY) [file join $tmp history]

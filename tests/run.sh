@@ -2,8 +2,14 @@
 # Runs every test of gearscope: the C unit tests, then each expect file.
 # Each check prints "ok - ..." or "not ok - ..."; the last line of the run
 # is "N passed, N failed".  Logs are kept in tests/out/.
+# make check-sanitize runs the same suite on an instrumented build:
+# GS_BUILD (its objects and unit tests), GS_BIN (read by tests/lib.tcl),
+# GS_SLOW (a factor on the time limits) and GS_OUT (where the logs go).
 cd "$(dirname "$0")/.." || exit 2
-out=tests/out
+build=${GS_BUILD:-build}
+slow=${GS_SLOW:-1}
+out=${GS_OUT:-tests/out}
+kill_after=$(awk "BEGIN { print int(300 * $slow) }")
 rm -rf "$out"
 mkdir -p "$out"
 pass=0
@@ -23,18 +29,18 @@ count() { # name log status
     grep -A3 '^not ok - ' "$2" | sed 's/^/    /'
 }
 
-./build/unit_tests > "$out/unit.log" 2>&1
+"./$build/unit_tests" > "$out/unit.log" 2>&1
 count unit "$out/unit.log" $?
 
 # the architecture, read off the objects (docs/architecture.md)
-python3 tests/layers.py build > "$out/layers.log" 2>&1
+python3 tests/layers.py "$build" > "$out/layers.log" 2>&1
 count layers "$out/layers.log" $?
 
 for t in tests/*.exp; do
     name=$(basename "$t" .exp)
     tmp=$(mktemp -d "${TMPDIR:-/tmp}/gearscope-test.XXXXXX")
     # a hung test is killed rather than hanging the whole run
-    GS_TMP="$tmp" timeout -s KILL 300 expect -f "$t" < /dev/null > "$out/$name.log" 2>&1
+    GS_TMP="$tmp" timeout -s KILL "$kill_after" expect -f "$t" < /dev/null > "$out/$name.log" 2>&1
     count "$name" "$out/$name.log" $?
     rm -rf "$tmp"
 done
