@@ -22,7 +22,7 @@ LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.c=$(B)/unit/%.o)
 
-.PHONY: all check demo bench gallery readme install uninstall clean deps
+.PHONY: all check check-sanitize check-valgrind demo bench gallery readme install uninstall clean deps
 all: gearscope man/gearscope.1
 
 deps:
@@ -41,14 +41,15 @@ $(B) $(B)/unit:
 # the order of every sum stay as written.  Its work is shared among POSIX
 # threads (OMP_NUM_THREADS; glibc's own, no other package), so every
 # program linking the library links with -pthread.
-$(B)/analysis.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -pthread
+HOT_OPT  ?= -O3 -fno-math-errno -fno-trapping-math
+$(B)/analysis.o: CFLAGS += $(HOT_OPT) -pthread
 $(B)/workpool.o: CFLAGS += -pthread
 LDLIBS   += -pthread
 
 $(B)/libgearscope.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
-gearscope: $(B)/main.o $(B)/libgearscope.a
+gearscope $(B)/gearscope: $(B)/main.o $(B)/libgearscope.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(B)/unit_tests: $(UNIT_OBJ) $(B)/libgearscope.a
@@ -67,6 +68,32 @@ man/gearscope.1: man/gearscope.1.in $(B)/mkman
 check: deps
 	@$(MAKE) --no-print-directory all $(B)/unit_tests
 	@sh tests/run.sh
+
+# make check-sanitize: the whole suite (unit tests, layers, every expect
+# test) against a build with AddressSanitizer, LeakSanitizer and UBSan in
+# build-asan/ (-O1 everywhere; -DHOT_CLONES=: GCC's target_clones resolvers
+# would run before the sanitizer runtime, src/analysis.c).  Any report fails
+# it: tests/sanitize.sh (docs/reliability.md, "Sanitizers and valgrind").
+SAN_B    := build-asan
+SANFLAGS :=
+SANITIZE := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -g -O1
+# at -O1 GCC's value ranges are coarser than at -O2, and it warns of
+# truncations and overlaps the -O2 build (warning-free) proves impossible
+SAN_WARN := -Wno-format-truncation -Wno-restrict
+CFLAGS   += $(SANFLAGS)
+LDFLAGS  += $(SANFLAGS)
+
+check-sanitize: deps
+	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory B=$(SAN_B) HOT_OPT= SANFLAGS='$(SANITIZE) -DHOT_CLONES= $(SAN_WARN)' \
+		$(SAN_B)/gearscope $(SAN_B)/unit_tests
+	@sh tests/sanitize.sh $(SAN_B)
+
+# make check-valgrind: memcheck on a shortened commands/paper.gsc (not in
+# CI: minutes under valgrind; tests/valgrind.sh, docs/reliability.md)
+check-valgrind: deps
+	@$(MAKE) --no-print-directory all
+	@sh tests/valgrind.sh
 
 demo: deps
 	@$(MAKE) --no-print-directory all
@@ -98,6 +125,6 @@ uninstall:
 	rm -rf $(DATADIR)
 
 clean:
-	rm -rf $(B) gearscope man/gearscope.1 tests/out
+	rm -rf $(B) $(SAN_B) gearscope man/gearscope.1 tests/out tests/out-asan
 
 -include $(LIB_OBJ:.o=.d) $(B)/main.d $(UNIT_OBJ:.o=.d)
