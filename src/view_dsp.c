@@ -81,23 +81,7 @@ static void meta_of(const gs_session *s, view_meta *m, const signal_view *sv, co
                     const char *command)
 {
     (void)s;
-    memset(m, 0, sizeof *m);
-    m->valid = 1;
-    str_copy(m->signal, sv->name, sizeof m->signal);
-    str_copy(m->unit, sv->unit, sizeof m->unit);
-    m->per_sample = sv->per_sample;
-    m->fs = sv->fs;
-    m->from_run = sv->from_run;
-    m->from = sp->from;
-    m->to = sp->to;
-    m->ref = 1;
-    m->serial = sv->serial;
-    if (sv->set) {
-        str_copy(m->set, sv->set->name, sizeof m->set);
-        if (!sv->from_run)
-            str_copy(m->origin, sv->set->origin, sizeof m->origin);
-    }
-    str_copy(m->command, command ? command : "", sizeof m->command);
+    view_meta_fill(m, sv, sp, command);
     view_speed_over(sv, sp, m);
 }
 

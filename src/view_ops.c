@@ -54,23 +54,9 @@ static int analysis_span(const char *cmd, const analysis_request *a, analysis_se
 static void meta_fill(const gs_session *s, view_meta *m, const analysis_setup *o, const char *command)
 {
     (void)s;
-    const signal_view *sv = &o->sv;
-    memset(m, 0, sizeof *m);
-    m->valid = 1;
-    str_copy(m->signal, sv->name, sizeof m->signal);
-    str_copy(m->unit, sv->unit, sizeof m->unit);
-    m->per_sample = sv->per_sample;
-    m->fs = sv->fs;
-    m->from_run = sv->from_run;
-    m->from = o->span.from;
-    m->to = o->span.to;
+    view_meta_fill(m, &o->sv, &o->span, command);
     m->db = o->db;
     m->ref = o->ref;
-    m->serial = sv->serial;
-    str_copy(m->set, sv->set->name, sizeof m->set);
-    if (!sv->from_run)
-        str_copy(m->origin, sv->set->origin, sizeof m->origin);
-    str_copy(m->command, command ? command : "", sizeof m->command);
 }
 
 static void result_fill(analysis_result *r, const analysis_setup *o)

@@ -55,6 +55,10 @@ typedef struct view_span {
 int view_pick_span(const signal_view *sv, const char *cmd, const opt_num *from, const opt_num *to,
                    view_span *out, gs_err *e);
 
+/* What every view's meta says of its signal and span (linear, ref 1, no
+ * speed yet): the set, serial and origin that view_current and the titles read. */
+void view_meta_fill(view_meta *m, const signal_view *sv, const view_span *sp, const char *command);
+
 /* The speed over the span into m (rpm_lo, rpm_hi, rpm_mean). */
 void view_speed_over(const signal_view *sv, const view_span *sp, view_meta *m);
 

@@ -160,6 +160,27 @@ int view_pick_span(const signal_view *sv, const char *cmd, const opt_num *from, 
     return GS_OK;
 }
 
+void view_meta_fill(view_meta *m, const signal_view *sv, const view_span *sp, const char *command)
+{
+    memset(m, 0, sizeof *m);
+    m->valid = 1;
+    str_copy(m->signal, sv->name, sizeof m->signal);
+    str_copy(m->unit, sv->unit, sizeof m->unit);
+    m->per_sample = sv->per_sample;
+    m->fs = sv->fs;
+    m->from_run = sv->from_run;
+    m->from = sp->from;
+    m->to = sp->to;
+    m->ref = 1;
+    m->serial = sv->serial;
+    if (sv->set) {
+        str_copy(m->set, sv->set->name, sizeof m->set);
+        if (!sv->from_run)
+            str_copy(m->origin, sv->set->origin, sizeof m->origin);
+    }
+    str_copy(m->command, command ? command : "", sizeof m->command);
+}
+
 void view_speed_over(const signal_view *sv, const view_span *sp, view_meta *m)
 {
     if (sv->rpm) {
