@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -216,10 +217,22 @@ int file_temp_name(const file_target *t, char *tmp, size_t size, gs_err *e)
     } else if (snprintf(tmp, size, "%s.tmpXXXXXX", t->path) >= (int)size) {
         return gs_fail(e, "file name '%.32s...' is too long", t->path);
     }
+    /* the signals that remove a registered temporary wait until it is
+     * registered: one arriving between mkstemp and the registration would
+     * leave it behind (the sanitized suite's slower runs hit that window) */
+    sigset_t fatal, was;
+    sigemptyset(&fatal);
+    sigaddset(&fatal, SIGTERM);
+    sigaddset(&fatal, SIGHUP);
+    sigaddset(&fatal, SIGINT);
+    sigprocmask(SIG_BLOCK, &fatal, &was);
     int fd = mkstemp(tmp);
+    int err = errno;
+    if (fd >= 0)
+        gs_temp_register(tmp);
+    sigprocmask(SIG_SETMASK, &was, NULL);
     if (fd < 0)
-        return gs_fail(e, "cannot write '%s': %s", t->path, strerror(errno)), -1;
-    gs_temp_register(tmp);
+        return gs_fail(e, "cannot write '%s': %s", t->path, strerror(err)), -1;
     /* mkstemp makes the file 0600; an output is an ordinary document */
     mode_t mask = umask(0);
     umask(mask);
