@@ -10,7 +10,7 @@ MANDIR    = $(DESTDIR)$(PREFIX)/share/man/man1
 DATADIR   = $(DESTDIR)$(PREFIX)/share/gearscope
 
 CC       ?= cc
-PKGS     := gsl fftw3 readline ncursesw matio sndfile
+PKGS     := gsl fftw3 readline ncursesw matio sndfile zlib
 CFLAGS   ?= -O2 -g
 CFLAGS   += -std=c11 -Wall -Wextra -MMD -MP -DGS_VERSION='"$(VERSION)"'
 CPPFLAGS += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)

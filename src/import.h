@@ -58,6 +58,12 @@ double import_grid_rate(double dt, double u);
 void import_matio_quiet(void);
 extern char import_matio_last[256];
 
+/* A level 5 MAT-file's elements walked before matio reads it: GS_ERR, with
+ * why, when the file is cut or a byte count inside it claims more than
+ * its array holds (matio would allocate it); GS_OK for anything else,
+ * other levels included (import_mat_check.c). */
+int import_mat_check(const char *path, gs_err *e);
+
 /* Append "text" to a comma separated list in buf. */
 void import_list_add(char *buf, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 

@@ -93,46 +93,6 @@ static int looks_like_speed(const char *name)
     return 0;
 }
 
-/* matio reads the variables of a cut level 5 file up to the cut and stops
- * as if at the end: the top-level elements' tags (type, byte count) are
- * walked here so that a truncated file is refused, not read in part. */
-static int v5_truncated(const char *path, gs_err *e)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return GS_OK;
-    unsigned char h[128], tag[8];
-    int rc = GS_OK;
-    /* level 5 as matio tells it: version 0x0100 and the endian mark at
-     * bytes 124..127 (the descriptive text before them is free: gearscope's
-     * own exports say "gearscope ... export") */
-    int got = fread(h, 1, 128, f) == 128;
-    int big = got && h[124] == 0x01 && h[125] == 0x00 && h[126] == 'M' && h[127] == 'I';
-    int little = got && h[124] == 0x00 && h[125] == 0x01 && h[126] == 'I' && h[127] == 'M';
-    if ((little || big) && fseek(f, 0, SEEK_END) == 0) {
-        long long size = ftell(f), p = 128;
-        while (p + 8 <= size && rc == GS_OK) {
-            if (fseek(f, (long)p, SEEK_SET) != 0 || fread(tag, 1, 8, f) != 8)
-                break;
-            uint32_t w[2];
-            for (int i = 0; i < 2; i++) {
-                const unsigned char *b = tag + 4 * i;
-                w[i] = big ? (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]
-                           : (uint32_t)b[3] << 24 | (uint32_t)b[2] << 16 | (uint32_t)b[1] << 8 | b[0];
-            }
-            if (w[0] == 0 && w[1] == 0)     /* padding at the end */
-                break;
-            long long end = p + 8 + (long long)w[1];
-            if (end > size)
-                rc = gs_fail(e, "'%s' is truncated: the variable at byte %lld runs to byte %lld, the file has %lld",
-                             path, p, end, size);
-            p = w[0] == 15 ? end : p + 8 + (((long long)w[1] + 7) & ~7LL);
-        }
-    }
-    fclose(f);
-    return rc;
-}
-
 /* A level 4 file starts with five int32 (type, rows, columns, imaginary,
  * name length), in the byte order whose type is a valid MOPT (<= 4052);
  * matio allocates the name's length in Mat_Open, so a length beyond the
@@ -171,7 +131,7 @@ static int v4_damaged(const char *path, size_t fsize, gs_err *e)
 int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err *e)
 {
     import_matio_quiet();
-    if (v5_truncated(path, e) != GS_OK)
+    if (import_mat_check(path, e) != GS_OK)
         return GS_ERR;
     struct stat st;
     size_t fsize = stat(path, &st) == 0 && st.st_size > 0 ? (size_t)st.st_size : 0;

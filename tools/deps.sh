@@ -8,7 +8,7 @@
 set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
-      libmatio-dev libsndfile1-dev
+      libmatio-dev libsndfile1-dev zlib1g-dev
       gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc"
 
 missing=""
