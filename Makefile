@@ -132,12 +132,17 @@ uninstall:
 # ---- fuzzing (docs/reliability.md, "Fuzzing"): one libFuzzer target per
 # surface (fuzz/fuzz_*.c), the library built with clang into $(FUZZ_B)/
 # under ASan and UBSan.  make fuzz FUZZ_S=N runs each target for N seconds
-# on its seeds (fuzz/seeds/T) and its growing corpus ($(FUZZ_B)/corpus/T);
+# on its seeds (fuzz/seeds/T) and its growing corpus ($(FUZZ_B)/corpus/T)
+# (make fuzz FUZZ_TARGETS="mat wav" FUZZ_RUNS=1000000: those, N executions);
 # a crash is left as $(FUZZ_B)/crash-T-* and stops the run with status 1.
 FUZZ_CC      ?= clang
 FUZZ_S       ?= 60
 FUZZ_B       := build-fuzz
 FUZZ_TARGETS := lexer exec quantity session csv mat wav uff
+# FUZZ_RUNS=N: N executions each instead of FUZZ_S seconds; the importers
+# write each input to a file in FUZZ_SCRATCH (a tmpfs makes them faster)
+FUZZ_RUNS    ?=
+FUZZ_SCRATCH ?= $(CURDIR)/$(FUZZ_B)/scratch
 FUZZ_CFLAGS  := -std=c11 -g -O1 -Wall -Wextra -MMD -MP -DGS_VERSION='"$(VERSION)"' -DHOT_CLONES= \
                 -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link -pthread
 FUZZ_LIB_OBJ := $(LIB_SRC:src/%.c=$(FUZZ_B)/%.o) $(FUZZ_SRC:fuzz/%.c=$(FUZZ_B)/%.o)
@@ -156,12 +161,13 @@ $(FUZZ_B):
 
 fuzz: $(FUZZ_TARGETS:%=$(FUZZ_B)/fuzz-%)
 	@for t in $(FUZZ_TARGETS); do \
-	    mkdir -p $(FUZZ_B)/corpus/$$t $(FUZZ_B)/scratch; \
-	    echo "fuzz $$t: $(FUZZ_S) s"; \
-	    ( cd $(FUZZ_B)/scratch && ../fuzz-$$t -max_total_time=$(FUZZ_S) -timeout=10 \
-	        -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix=../crash-$$t- \
-	        $$(test -f ../../fuzz/$$t.dict && echo -dict=../../fuzz/$$t.dict) \
-	        ../corpus/$$t ../../fuzz/seeds/$$t ) > $(FUZZ_B)/$$t.log 2>&1; rc=$$?; \
+	    mkdir -p $(FUZZ_B)/corpus/$$t $(FUZZ_SCRATCH)/$$t; \
+	    echo "fuzz $$t: $(if $(FUZZ_RUNS),$(FUZZ_RUNS) executions,$(FUZZ_S) s)"; \
+	    ( cd $(FUZZ_SCRATCH)/$$t && $(CURDIR)/$(FUZZ_B)/fuzz-$$t -max_total_time=$(if $(FUZZ_RUNS),0,$(FUZZ_S)) \
+	        $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS)) -timeout=10 \
+	        -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix=$(CURDIR)/$(FUZZ_B)/crash-$$t- \
+	        $$(test -f $(CURDIR)/fuzz/$$t.dict && echo -dict=$(CURDIR)/fuzz/$$t.dict) \
+	        $(CURDIR)/$(FUZZ_B)/corpus/$$t $(CURDIR)/fuzz/seeds/$$t ) > $(FUZZ_B)/$$t.log 2>&1; rc=$$?; \
 	    grep -E '^#[0-9]+.*(DONE|pulse)|stat::number_of_executed_units|stat::peak_rss' $(FUZZ_B)/$$t.log | tail -3; \
 	    if [ $$rc -ne 0 ]; then echo "fuzz $$t: failed (status $$rc), see $(FUZZ_B)/$$t.log"; exit 1; fi; \
 	done

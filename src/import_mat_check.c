@@ -102,7 +102,8 @@ static int damaged(const walk *w, const char *what, long long claims, long long 
 
 /* One element's tag: its type and size, *left less the tag, and *take, the
  * bytes after the tag that the element takes (its data and padding; 0 for
- * a small-format element, whose data are in the tag's second word). */
+ * a small-format element, whose *size <= 4 bytes are in the tag's second
+ * word, copied to small). */
 static int element(src *s, const walk *w, long long *left, uint32_t *type, long long *size,
                    long long *take, unsigned char small[4])
 {
@@ -116,7 +117,8 @@ static int element(src *s, const walk *w, long long *left, uint32_t *type, long 
     uint32_t w0 = word(s, tag), w1 = word(s, tag + 4);
     if (w0 >> 16) {        /* small data element: size and type in the first word */
         *type = w0 & 0xffff;
-        *size = *take = 0;
+        *size = w0 >> 16;
+        *take = 0;
         if ((w0 >> 16) > 4)
             return gs_fail(w->e, "'%s' is damaged: a small data element in the variable at byte %lld%s "
                            "claims %u bytes, its tag holds at most 4", w->path, w->at, w->how, w0 >> 16);
@@ -179,6 +181,8 @@ static int walk_array(src *s, const walk *w, long long size, int depth)
      * checked against the array's above) */
     if (element(s, w, &left, &type, &n, &take, small) != GS_OK || body(s, w, take, dims, sizeof dims) != GS_OK)
         return GS_ERR;
+    if (!take)
+        memcpy(dims, small, 4);
     long long count = n <= (long long)sizeof dims ? members(s, dims, n) : -1;
     /* the name */
     if (element(s, w, &left, &type, &n, &take, small) != GS_OK || body(s, w, take, NULL, 0) != GS_OK)
@@ -208,7 +212,7 @@ static int walk_array(src *s, const walk *w, long long size, int depth)
     while (left > 0) {
         if (element(s, w, &left, &type, &n, &take, small) != GS_OK)
             return GS_ERR;
-        if (type == MI_MATRIX) {
+        if (type == MI_MATRIX && take > 0) {
             if (walk_array(s, w, n, depth + 1) != GS_OK || body(s, w, take - n, NULL, 0) != GS_OK)
                 return GS_ERR;
         } else if (body(s, w, take, NULL, 0) != GS_OK)
