@@ -1,10 +1,9 @@
 /* aafilter.c - see aafilter.h */
 #include "aafilter.h"
+#include "gs.h"
 
 #include <math.h>
 #include <string.h>
-
-#define PI 3.14159265358979323846
 
 void aa_filter_init(aa_filter *f, int order, double wc, double u0)
 {

@@ -29,8 +29,6 @@
 
 #include <fftw3.h>
 
-#define PI 3.14159265358979323846
-
 /* The hot loops are also compiled for AVX2 and picked at run time (GCC's
  * target_clones, on x86-64 with glibc's ifunc).  No clone contracts a*b+c
  * into an FMA (ISO C mode: -ffp-contract=off) or reorders a sum, so every
@@ -220,7 +218,6 @@ typedef struct segmenter {
     int nt;                 /* threads, each with its buffers */
     spectrum_opts opts;
 } segmenter;
-
 
 static int segmenter_init(segmenter *g, size_t nfft, double fs, const spectrum_opts *o, size_t frames,
                           gs_err *e)

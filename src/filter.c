@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 void sos_filter_free(sos_filter *f)
 {
     free(f->s);

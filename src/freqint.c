@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 int freq_integrate(const double *x, size_t n, double fs, double to_mps2, int times, double lo,
                    double hi, double *y, gs_err *e)
 {

@@ -9,8 +9,6 @@
 
 #include <gsl/gsl_integration.h>
 
-#define PI 3.14159265358979323846
-
 double involute(double a)
 {
     return tan(a) - a;

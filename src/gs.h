@@ -10,15 +10,10 @@
 
 #ifndef GS_VERSION
 #define GS_VERSION "0.1.0"
-/* The one interruption flag: set by SIGINT (gs_catch_sigint) or by a view
- * (the dashboard's Esc); long operations are handed a pointer to it in
- * their hooks and stop at their next step, keeping what they have. */
-extern volatile sig_atomic_t gs_interrupted;
-
-/* SIGINT sets gs_interrupted; no SA_RESTART, so blocking reads see EINTR. */
-void gs_catch_sigint(void);
-
 #endif
+
+/* pi, defined once (ISO C has none: M_PI is POSIX's) */
+#define PI 3.14159265358979323846
 
 enum { GS_OK = 0, GS_ERR = -1 };
 

@@ -21,9 +21,6 @@
 #include <string.h>
 #include <strings.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 void import_set_name(const char *path, char *name, size_t size)
 {
@@ -92,7 +89,7 @@ static int speed_plan(const gs_sigset *set, const import_info *info, const char 
     gs_err qe;
     double rad_s;
     if (quantity_parse(rpm, Q_SPEED, "rpm", "rpm", &rad_s, &qe) == GS_OK) {
-        *rpm_out = rad_s * 60 / (2 * M_PI);     /* a set's constant speed is in rpm (sigset.h) */
+        *rpm_out = rad_s * 60 / (2 * PI);     /* a set's constant speed is in rpm (sigset.h) */
         if (!(rad_s > 0))
             return gs_fail(e, "rpm must be a positive speed, got '%s'", rpm);
         snprintf(src, ssize, "rpm=%s", rpm);

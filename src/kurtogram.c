@@ -17,8 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 int kurtogram_max_level(size_t n)
 {
     int l = 0;

@@ -8,7 +8,6 @@
 #include "viewtable.h"
 #include "session.h"
 
-#define PI 3.14159265358979323846
 
 /* plot's options: the same for every kind; signals= orders= ecc= rpm=
  * each belong to one (view_kind.plot_option). */

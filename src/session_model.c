@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 int session_model(gs_session *s, gearbox_model *m, gs_err *e)
 {
     return gearbox_model_build(&s->stiffness, &s->params, m, e);

@@ -6,8 +6,6 @@
 
 #include <gsl/gsl_spline.h>
 
-#define PI 3.14159265358979323846
-
 double mesh_stiffness_direct(const pair_geom *nominal, const pair_geom *p, double beta,
                              int foundation, int *pairs_in_contact)
 {

@@ -6,8 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-
 typedef struct unit_def {
     const char *symbol;
     double to_si;

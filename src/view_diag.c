@@ -195,8 +195,8 @@ static int speed_of(const char *cmd, const signal_view *sv, const tsa_opts *o, d
         return gs_fail(e, "%s: '%s' has no sampling rate: give spr= (samples per revolution of the shaft)",
                        cmd, sv->name);
     if (o->rpm.given) {
-        *sc = o->rpm.v / (2 * M_PI) / sv->fs;
-        snprintf(what, n, "rpm=%.9g", o->rpm.v * 60 / (2 * M_PI));
+        *sc = o->rpm.v / (2 * PI) / sv->fs;
+        snprintf(what, n, "rpm=%.9g", o->rpm.v * 60 / (2 * PI));
         return GS_OK;
     }
     if (sv->rpm) {
