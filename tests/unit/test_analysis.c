@@ -23,7 +23,6 @@
 
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 #define REF_DIR "tests/ref/analysis/"
 
 /* obs <= tol, printed as observed against the tolerance */

@@ -43,7 +43,6 @@
 
 #include <gsl/gsl_integration.h>
 
-static const double PI = 3.14159265358979323846;
 
 /* Material and face width of every case (the paper's steel, 20 mm). */
 static const double E_MOD = 206.8e9, NU = 0.3, WIDTH = 0.020, BORE = 0.010;

@@ -26,7 +26,6 @@
 #include <complex.h>
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 
 static double lcg(unsigned long long *s)
 {

@@ -24,7 +24,6 @@
 #include <complex.h>
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 #define REF_DIR "tests/ref/dsp/"
 
 static void check_le(double obs, double tol, const char *what)
