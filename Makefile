@@ -47,7 +47,7 @@ $(B) $(B)/unit:
 # threads (OMP_NUM_THREADS; glibc's own, no other package), so every
 # program linking the library links with -pthread.
 HOT_OPT  ?= -O3 -fno-math-errno -fno-trapping-math
-$(B)/analysis.o: CFLAGS += $(HOT_OPT) -pthread
+$(B)/analysis.o $(B)/ordertrack.o: CFLAGS += $(HOT_OPT) -pthread
 $(B)/workpool.o: CFLAGS += -pthread
 LDLIBS   += -pthread
 
@@ -77,7 +77,7 @@ check: deps
 # make check-sanitize: the whole suite (unit tests, layers, every expect
 # test) against a build with AddressSanitizer, LeakSanitizer and UBSan in
 # build-asan/ (-O1 everywhere; -DHOT_CLONES=: GCC's target_clones resolvers
-# would run before the sanitizer runtime, src/analysis.c).  Any report fails
+# would run before the sanitizer runtime, src/hotloop.h).  Any report fails
 # it: tests/sanitize.sh (docs/reliability.md, "Sanitizers and valgrind").
 SAN_B    := build-asan
 SANFLAGS :=
