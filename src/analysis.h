@@ -146,13 +146,8 @@ typedef struct kinematics {
 } kinematics;
 void kinematics_at(double rpm1, int z1, int z2, int z3, int z4, kinematics *k);
 
-/* Label every peak within tol (Hz) of a kinematic source: shaft harmonics
- * n fr_j (n <= 5), mesh harmonics n fm_i, and their sidebands
- * n fm_i +- m fr_j (m <= 3, fr_j a shaft of that mesh).  The label is the
- * simplest source that fits (lowest n + m), followed by every other source
- * at exactly its frequency, joined by '=' ("fm1=3fm2"); sources that only
- * fall within tol of the peak are not told apart at this resolution. */
-void peaks_label(spectral_peak *p, size_t n, const kinematics *k, double tol);
+/* Labels: peaks_label_machine (labels.h), from the machine's gears, bearing
+ * and shafts. */
 
 /* The threads the analyses share their work among: OMP_NUM_THREADS when it
  * is set to a positive number, else one per CPU the process may run on (at

@@ -3,8 +3,8 @@
  * One candidate list per peak, from every source the machine has; the
  * simplest candidate (lowest harmonic number plus sideband order) wins,
  * and every other candidate at exactly its frequency is joined to it by
- * '=' -- the rule of peaks_label (analysis.c), which this reproduces for a
- * gear train and extends to a bearing and to quefrencies. */
+ * '=' -- the gear rule of issue 5 (its first form is kept as the reference in
+ * tests/unit/test_diag.c), extended to a bearing and to quefrencies. */
 #include "labels.h"
 
 #include <math.h>
@@ -107,7 +107,7 @@ static void cands_hz(const lines *l, double f, double tol, cands *cs)
                 multiple(name, sizeof name, h, l->fr_name[j]);
                 add(cs, h * l->fr[j], h, name);
             }
-    /* meshes: every harmonic up to the peak, as peaks_label */
+    /* meshes: every harmonic up to the peak (and one past: its lower sidebands) */
     for (int m = 0; m < l->nmesh; m++) {
         int hmax = (int)floor((f + SIDE_MAX * l->fr[mesh_shafts[m][0]] + tol) / l->fm[m]);
         for (int h = 1; h <= hmax + 1; h++) {

@@ -1,8 +1,8 @@
 /* labels.h - the kinematic labels of spectral peaks, from a set's machine.
  *
  * A peak is labelled only from the sources the machine has: a gear train
- * gives shaft harmonics, mesh harmonics and their shaft sidebands (as
- * peaks_label in analysis.h); a bearing gives BPFI, BPFO, BSF, FTF, their
+ * gives shaft harmonics, mesh harmonics and their shaft sidebands
+ * (docs/analysis.md); a bearing gives BPFI, BPFO, BSF, FTF, their
  * harmonics and shaft-rate sidebands ("BPFI+2fr"); a machine with neither
  * gives no labels.  The domain says what the peaks' abscissa is: Hz (a
  * spectrum or an envelope spectrum), orders of the reference shaft (an

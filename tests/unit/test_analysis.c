@@ -20,6 +20,7 @@
  * tests/run.sh runs build/unit_tests. */
 #include "analysis.h"
 #include "check.h"
+#include "labels.h"
 
 #include <stdlib.h>
 
@@ -919,7 +920,8 @@ static void peaks_and_labels(void)
     spectral_peak p[NC + 4];
     size_t np = peaks_find(&s, 0, p, NC);
     check_int((long)np, NC, "peaks_find with n = 8 returns 8 peaks");
-    peaks_label(p, np, &k, s.df);
+    machine train = {.has_gears = 1, .z = {30, 90, 30, 90}};
+    peaks_label_machine(p, np, &train, k.fr[0], s.df, LABEL_HZ);
     int sorted = 1;
     for (size_t i = 1; i < np; i++)
         sorted &= p[i].value <= p[i - 1].value;

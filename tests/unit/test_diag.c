@@ -3,7 +3,7 @@
  *   - a record's machine from the session's parameters (view_diag.c);
  *   - bearing factors of the SKF 6205 against CWRU's published table;
  *   - labels of synthetic peak lists placed exactly on a machine's lines
- *     (bearing only, gears only -- equal to peaks_label --, both, neither;
+ *     (bearing only, gears only -- equal to a reference of the gear rule --, both, neither;
  *     Hz, orders, quefrency), and a sweep proving a bearing-only machine
  *     never yields a gear label;
  *   - tacho on the pulse train of a linear run-up (rpm within 0.1 %), the
@@ -72,6 +72,105 @@ static void test_bearing(void)
 
 /* ---- labels ------------------------------------------------------------- */
 
+/* The gear-only labelling rule written out on its own, the way it was
+ * first specified (peaks_label of issue 5, since replaced by labels.c's
+ * peaks_label_machine, which generalises it to bearings and quefrencies):
+ * shaft harmonics n fr_j (n <= 5), mesh harmonics n fm_i and their
+ * sidebands n fm_i +- m fr_j (m <= 3, fr_j a shaft of that mesh); the
+ * simplest source that fits (lowest n + m) first, every other at exactly
+ * its frequency joined by '='.  A second derivation for test_labels'
+ * sweep: a gears-only machine must label every frequency the same. */
+typedef struct label_cand {
+    double freq;            /* the source's kinematic frequency */
+    int complexity;
+    int order;              /* generation order, for equal complexity */
+    char name[32];
+} label_cand;
+
+static int cand_cmp(const void *a, const void *b)
+{
+    const label_cand *p = a, *q = b;
+    if (p->complexity != q->complexity)
+        return p->complexity - q->complexity;
+    return p->order - q->order;
+}
+
+static void ref_multiple(char *buf, size_t n, int k, const char *what)
+{
+    if (k == 1)
+        snprintf(buf, n, "%s", what);
+    else
+        snprintf(buf, n, "%d%s", k, what);
+}
+
+#define REF_CANDS_MAX 16
+
+static void add_cand(label_cand *c, int *nc, double freq, int complexity, const char *name)
+{
+    if (*nc >= REF_CANDS_MAX)
+        return;
+    c[*nc].freq = freq;
+    c[*nc].complexity = complexity;
+    c[*nc].order = *nc;
+    snprintf(c[*nc].name, sizeof c[*nc].name, "%s", name);
+    (*nc)++;
+}
+
+static void gear_labels_reference(spectral_peak *p, size_t n, const kinematics *k, double tol)
+{
+    static const char *const fr_names[3] = {"fr1", "fr2", "fr3"};
+    static const char *const fm_names[2] = {"fm1", "fm2"};
+    /* the shafts each mesh turns with: stage 1 fr1 fr2, stage 2 fr2 fr3 */
+    static const int mesh_shafts[2][2] = {{0, 1}, {1, 2}};
+    for (size_t i = 0; i < n; i++) {
+        label_cand c[REF_CANDS_MAX];
+        int nc = 0;
+        const double f = p[i].freq;
+        char name[32], base[16], side[16];
+        for (int j = 0; j < 3; j++)
+            for (int h = 1; h <= 5; h++)
+                if (fabs(f - h * k->fr[j]) <= tol) {
+                    ref_multiple(name, sizeof name, h, fr_names[j]);
+                    add_cand(c, &nc, h * k->fr[j], h, name);
+                }
+        for (int m = 0; m < 2; m++) {
+            int hmax = (int)floor((f + 3 * k->fr[mesh_shafts[m][0]] + tol) / k->fm[m]);
+            for (int h = 1; h <= hmax + 1; h++) {
+                double fh = h * k->fm[m];
+                ref_multiple(base, sizeof base, h, fm_names[m]);
+                if (fabs(f - fh) <= tol)
+                    add_cand(c, &nc, fh, h, base);
+                for (int s = 0; s < 2; s++) {
+                    int j = mesh_shafts[m][s];
+                    for (int q = 1; q <= 3; q++)
+                        for (int sign = -1; sign <= 1; sign += 2)
+                            if (fabs(f - (fh + sign * q * k->fr[j])) <= tol) {
+                                ref_multiple(side, sizeof side, q, fr_names[j]);
+                                snprintf(name, sizeof name, "%s%c%s", base, sign > 0 ? '+' : '-', side);
+                                add_cand(c, &nc, fh + sign * q * k->fr[j], h + q + 1, name);
+                            }
+                }
+            }
+        }
+        qsort(c, (size_t)nc, sizeof *c, cand_cmp);
+        p[i].label[0] = 0;
+        size_t used = 0;
+        /* the simplest source that fits, and those at exactly its
+         * frequency (coincidences of the train, fm1 = 3 fm2); others that
+         * only fall within the tolerance are not told apart by this
+         * resolution, and the simplest stands for them */
+        for (int j = 0, named = 0; j < nc && named < 4; j++) {
+            if (fabs(c[j].freq - c[0].freq) > 1e-9 * c[0].freq)
+                continue;
+            int w = snprintf(p[i].label + used, sizeof p[i].label - used, "%s%s", named++ ? "=" : "",
+                             c[j].name);
+            if (w < 0 || (size_t)w >= sizeof p[i].label - used)
+                break;
+            used += (size_t)w;
+        }
+    }
+}
+
 static const char *label_at(const machine *m, double fr, double at, double tol, label_domain d)
 {
     static spectral_peak p;
@@ -118,7 +217,7 @@ static void test_labels(void)
     check_str(label_at(&three, fr, 3 * fr, 0.05, LABEL_HZ), "BPFO=3fr=2BPFO-3fr",
               "BPFO at 3fr: every exact coincidence joined, simplest first");
 
-    /* gears only: exactly peaks_label, for every peak of a sweep */
+    /* gears only: exactly the reference rule, for every peak of a sweep */
     machine gears = {0};
     gears.has_gears = 1;
     gears.z[0] = 30, gears.z[1] = 90, gears.z[2] = 30, gears.z[3] = 90;
@@ -127,12 +226,12 @@ static void test_labels(void)
     int differ = 0, gl = 0;
     for (double f = 0.1; f < 3000; f += 0.1) {
         spectral_peak a = {.freq = f}, b = {.freq = f};
-        peaks_label(&a, 1, &k, 0.05);
+        gear_labels_reference(&a, 1, &k, 0.05);
         peaks_label_machine(&b, 1, &gears, fr, 0.05, LABEL_HZ);
         differ += strcmp(a.label, b.label) != 0;
         gl += a.label[0] != 0;
     }
-    check_int(differ, 0, "gears-only machine: the labels of peaks_label, sweep to 3 kHz");
+    check_int(differ, 0, "gears-only machine: the labels of the reference rule, sweep to 3 kHz");
     check_true(gl > 100, "gears-only machine, sweep: many labelled");
     check_str(label_at(&gears, fr, 5.4152 * fr, 0.05, LABEL_HZ), "", "gears-only: BPFI's frequency unlabelled");
 
