@@ -152,11 +152,32 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
     size_t nnames = 0, nvars = 0;
     int rc = GS_OK;
     matvar_t *v;
+    /* every name seen: matio reads a variable by its name, the first of
+     * that name, so a second one (which MATLAB never writes) would have it
+     * read another's data than the one checked here */
+    char **seen = NULL;
+    size_t nseen = 0;
     while ((v = Mat_VarReadNextInfo(mat)) != NULL) {
         nvars++;
         char why_buf[64];
         const char *why = why_not(v, why_buf, sizeof why_buf);
         const char *name = v->name ? v->name : "";
+        int twice = 0;
+        for (size_t i = 0; i < nseen && !twice; i++)
+            twice = !strcmp(seen[i], name);
+        char **grown = twice ? seen : realloc(seen, (nseen + 1) * sizeof *seen);
+        if (grown)
+            seen = grown;
+        if (!twice && (!grown || !(seen[nseen++] = strdup(name)))) {
+            rc = gs_fail(e, "out of memory");
+            Mat_VarFree(v);
+            break;
+        }
+        if (twice) {
+            rc = gs_fail(e, "'%s' is damaged: it has two variables named '%s'", path, name);
+            Mat_VarFree(v);
+            break;
+        }
         if (why)
             import_list_add(info->unused, sizeof info->unused, "%s (%s)", name, why);
         else if (count_of(v) == 1) {
@@ -184,6 +205,9 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
             str_copy(names[nnames++], name, sizeof names[0]);
         Mat_VarFree(v);
     }
+    for (size_t i = 0; i < nseen; i++)
+        free(seen[i]);
+    free(seen);
     double fs = 0;
     for (size_t i = 0; i < info->nscalars; i++)
         if (!strcasecmp(info->scalar[i].name, "fs") && info->scalar[i].v > 0) {
