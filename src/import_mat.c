@@ -93,41 +93,6 @@ static int looks_like_speed(const char *name)
     return 0;
 }
 
-/* A level 4 file starts with five int32 (type, rows, columns, imaginary,
- * name length), in the byte order whose type is a valid MOPT (<= 4052);
- * matio allocates the name's length in Mat_Open, so a length beyond the
- * file is refused here (a 23-byte file claimed 1.9 GB). */
-static int v4_damaged(const char *path, size_t fsize, gs_err *e)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return GS_OK;
-    unsigned char h[128];
-    size_t got = fread(h, 1, sizeof h, f);
-    fclose(f);
-    if (got < 20 || (got >= 128 && ((h[126] == 'I' && h[127] == 'M') || (h[126] == 'M' && h[127] == 'I'))))
-        return GS_OK;   /* level 5 or 7.3: not ours to check here */
-    int typed = 0, fits = 0;
-    uint32_t claimed = 0;
-    for (int big = 0; big < 2; big++) {
-        uint32_t w[5];
-        for (int i = 0; i < 5; i++) {
-            const unsigned char *b = h + 4 * i;
-            w[i] = big ? (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]
-                       : (uint32_t)b[3] << 24 | (uint32_t)b[2] << 16 | (uint32_t)b[1] << 8 | b[0];
-        }
-        if (w[0] <= 4052) {     /* a type in this byte order: does its name fit? */
-            if (!typed++)
-                claimed = w[4];
-            fits |= w[4] <= fsize - 20;
-        }
-    }
-    if (typed && !fits)
-        return gs_fail(e, "'%s' is damaged: its MAT v4 header names a variable of %u bytes, the file has %zu",
-                       path, (unsigned)claimed, fsize);
-    return GS_OK;
-}
-
 int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err *e)
 {
     import_matio_quiet();
@@ -135,8 +100,6 @@ int import_read_mat(const char *path, gs_sigset *set, import_info *info, gs_err 
         return GS_ERR;
     struct stat st;
     size_t fsize = stat(path, &st) == 0 && st.st_size > 0 ? (size_t)st.st_size : 0;
-    if (v4_damaged(path, fsize, e) != GS_OK)
-        return GS_ERR;
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
     if (!mat)
         return gs_fail(e, "'%s' is not a MAT-file that matio can read (v4, v5, v7 or v7.3)", path);

@@ -18,7 +18,12 @@
  * Compressed (v7) elements are inflated as a stream and walked as they
  * come: nothing is held but a 16 kB window, and a numeric array is left
  * after its name (matio reads no further before the data are asked for).
- * The walk only moves forward. */
+ * The walk only moves forward.
+ *
+ * A level 4 file (five int32 per variable: type, rows, columns, imaginary,
+ * name length, then the name and the data) is walked the same way: matio
+ * allocates the name's length in Mat_Open (a 23-byte file claimed 1.9 GB)
+ * and spent 10 s and 1.5 GB on a 162-byte file claiming 0 x 402657280. */
 #include "import.h"
 
 #include <stdint.h>
@@ -253,6 +258,59 @@ static int walk_compressed(src *s, walk *w, long long bytes)
     return rc;
 }
 
+/* the bytes of one value of a level 4 type's precision digit P */
+static const int v4_size[6] = {8, 4, 4, 2, 2, 1};
+
+static uint32_t v4_word(const unsigned char *b, int big)
+{
+    return big ? (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]
+               : (uint32_t)b[3] << 24 | (uint32_t)b[2] << 16 | (uint32_t)b[1] << 8 | b[0];
+}
+
+/* A level 4 type MOPT: M the byte order (0, 1), O 0, P the precision
+ * (0..5), T the kind (0 numeric, 1 text, 2 sparse). */
+static int v4_type_ok(uint32_t t)
+{
+    return t <= 1052 && (t / 100) % 10 == 0 && (t / 10) % 10 <= 5 && t % 10 <= 2;
+}
+
+static int v4_check(FILE *f, const char *path, long long size, gs_err *e)
+{
+    unsigned char h[20];
+    if (fseeko(f, 0, SEEK_SET) != 0 || fread(h, 1, 20, f) != 20)
+        return GS_OK;
+    /* the byte order: the one in which the first type reads as one (matio
+     * tries both); neither: not a level 4 file, matio says so */
+    int big = v4_type_ok(v4_word(h, 0)) ? 0 : v4_type_ok(v4_word(h, 1)) ? 1 : -1;
+    if (big < 0)
+        return GS_OK;
+    for (long long p = 0; p + 20 <= size; ) {
+        if (fseeko(f, (off_t)p, SEEK_SET) != 0 || fread(h, 1, 20, f) != 20)
+            break;
+        uint32_t w[5];
+        for (int i = 0; i < 5; i++)
+            w[i] = v4_word(h + 4 * i, big);
+        if (!v4_type_ok(w[0]))
+            return gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld has type %u, not a level 4 type",
+                           path, p, (unsigned)w[0]);
+        long long left = size - p - 20;
+        if ((long long)w[4] > left)
+            return p == 0 ? gs_fail(e, "'%s' is damaged: its MAT v4 header names a variable of %u bytes, the file "
+                                    "has %lld", path, (unsigned)w[4], size)
+                          : gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld has a name of %u bytes, "
+                                    "the file has %lld left", path, p, (unsigned)w[4], left);
+        left -= w[4];
+        /* each dimension of a real matrix is within the file, and its
+         * values (twice over when complex) are there */
+        long long values = (long long)w[1] * w[2], bytes = values * v4_size[(w[0] / 10) % 10] * (w[3] ? 2 : 1);
+        if ((long long)w[1] > size || (long long)w[2] > size || bytes > left)
+            return gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld claims %u x %u values, the file has "
+                           "%lld bytes left", path, p, (unsigned)w[1], (unsigned)w[2], left);
+        p += 20 + w[4] + bytes;
+    }
+    return GS_OK;
+}
+
 int import_mat_check(const char *path, gs_err *e)
 {
     FILE *f = fopen(path, "rb");
@@ -290,6 +348,11 @@ int import_mat_check(const char *path, gs_err *e)
                 rc = walk_compressed(&s, &w, bytes);
             p = type == MI_COMPRESSED ? end : p + 8 + (((long long)bytes + 7) & ~7LL);
         }
+    } else if (!got || (h[126] != 'I' && h[126] != 'M')) {
+        /* not level 5 nor 7.3 (HDF5, the same header at byte 124 of its
+         * user block): level 4, if anything */
+        long long size = fseeko(f, 0, SEEK_END) == 0 ? ftello(f) : 0;
+        rc = v4_check(f, path, size, e);
     }
     fclose(f);
     return rc;
