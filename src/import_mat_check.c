@@ -302,7 +302,9 @@ static int v4_check(FILE *f, const char *path, long long size, gs_err *e)
         left -= w[4];
         /* each dimension of a real matrix is within the file, and its
          * values (twice over when complex) are there */
-        long long values = (long long)w[1] * w[2], bytes = values * v4_size[(w[0] / 10) % 10] * (w[3] ? 2 : 1);
+        int per = v4_size[(w[0] / 10) % 10] * (w[3] ? 2 : 1);
+        unsigned long long values = (unsigned long long)w[1] * w[2];  /* < 2^64: both are uint32 */
+        long long bytes = values <= (unsigned long long)left ? (long long)values * per : left + 1;
         if ((long long)w[1] > size || (long long)w[2] > size || bytes > left)
             return gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld claims %u x %u values, the file has "
                            "%lld bytes left", path, p, (unsigned)w[1], (unsigned)w[2], left);
