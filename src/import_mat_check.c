@@ -274,25 +274,32 @@ static int v4_type_ok(uint32_t t)
     return t <= 1052 && (t / 100) % 10 == 0 && (t / 10) % 10 <= 5 && t % 10 <= 2;
 }
 
+/* The type word as matio reads it: as written, else byte-swapped when
+ * that is over 4052; UINT32_MAX when neither is a type. */
+static uint32_t v4_type(const unsigned char *b)
+{
+    uint32_t le = v4_word(b, 0), be = v4_word(b, 1);
+    return le <= 4052 ? le : be <= 4052 ? be : UINT32_MAX;
+}
+
 static int v4_check(FILE *f, const char *path, long long size, gs_err *e)
 {
     unsigned char h[20];
-    if (fseeko(f, 0, SEEK_SET) != 0 || fread(h, 1, 20, f) != 20)
-        return GS_OK;
-    /* the byte order: the one in which the first type reads as one (matio
-     * tries both); neither: not a level 4 file, matio says so */
-    int big = v4_type_ok(v4_word(h, 0)) ? 0 : v4_type_ok(v4_word(h, 1)) ? 1 : -1;
-    if (big < 0)
-        return GS_OK;
+    if (fseeko(f, 0, SEEK_SET) != 0 || fread(h, 1, 20, f) != 20 || !v4_type_ok(v4_type(h)))
+        return GS_OK;       /* not a level 4 file either: matio says so */
     for (long long p = 0; p + 20 <= size; ) {
         if (fseeko(f, (off_t)p, SEEK_SET) != 0 || fread(h, 1, 20, f) != 20)
             break;
+        uint32_t type = v4_type(h);
+        if (!v4_type_ok(type))
+            return gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld has no level 4 type", path, p);
+        /* the other four words in the byte order the type's M digit says
+         * (matio's rule), whichever order the type itself read in */
+        int big = type / 1000 == 1;
         uint32_t w[5];
         for (int i = 0; i < 5; i++)
             w[i] = v4_word(h + 4 * i, big);
-        if (!v4_type_ok(w[0]))
-            return gs_fail(e, "'%s' is damaged: its MAT v4 variable at byte %lld has type %u, not a level 4 type",
-                           path, p, (unsigned)w[0]);
+        w[0] = type;
         long long left = size - p - 20;
         if ((long long)w[4] > left)
             return p == 0 ? gs_fail(e, "'%s' is damaged: its MAT v4 header names a variable of %u bytes, the file "
@@ -350,9 +357,10 @@ int import_mat_check(const char *path, gs_err *e)
                 rc = walk_compressed(&s, &w, bytes);
             p = type == MI_COMPRESSED ? end : p + 8 + (((long long)bytes + 7) & ~7LL);
         }
-    } else if (!got || (h[126] != 'I' && h[126] != 'M')) {
-        /* not level 5 nor 7.3 (HDF5, the same header at byte 124 of its
-         * user block): level 4, if anything */
+    } else if (!got || !((h[124] == 0x02 && h[125] == 0x00 && h[126] == 'M' && h[127] == 'I') ||
+                         (h[124] == 0x00 && h[125] == 0x02 && h[126] == 'I' && h[127] == 'M'))) {
+        /* not level 5 nor 7.3 (HDF5, version 0x0200 in the same header):
+         * level 4, if anything, as matio tries next */
         long long size = fseeko(f, 0, SEEK_END) == 0 ? ftello(f) : 0;
         rc = v4_check(f, path, size, e);
     }
