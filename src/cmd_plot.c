@@ -22,7 +22,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -82,6 +85,37 @@ static int png_signature(const char *path)
 {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     return file_has_magic(path, (const char *)sig, sizeof sig);
+}
+
+/* gnuplot's cairo terminal says nothing when its writes fail (a full disk,
+ * a file-size limit): the picture it leaves is cut short or empty.  A PNG
+ * ends with its IEND chunk; without it the picture is not moved into place,
+ * and the reason is said when it can be told (no space left, the limit). */
+static int png_whole(const char *tmp, const char *path, gs_err *e)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    int fd = open(tmp, O_RDONLY);
+    if (fd < 0)
+        return gs_fail(e, "cannot read back the picture for '%s': %s", path, strerror(errno));
+    struct stat st;
+    unsigned char head[8], tail[12];
+    int whole = fstat(fd, &st) == 0 && st.st_size >= 20 && pread(fd, head, 8, 0) == 8 &&
+                pread(fd, tail, 12, st.st_size - 12) == 12 && !memcmp(head, sig, 8) && !memcmp(tail, iend, 12);
+    struct statvfs vfs;
+    int full = fstatvfs(fd, &vfs) == 0 && vfs.f_bavail == 0;
+    close(fd);
+    if (whole)
+        return GS_OK;
+    long long size = st.st_size;
+    struct rlimit rl;
+    if (!full && getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && (rlim_t)size >= rl.rlim_cur)
+        return gs_fail(e, "cannot write '%s': %s (gnuplot's picture stops at %lld bytes, before its end)", path,
+                       strerror(EFBIG), size);
+    if (full)
+        return gs_fail(e, "cannot write '%s': %s (gnuplot's picture stops at %lld bytes, before its end)", path,
+                       strerror(ENOSPC), size);
+    return gs_fail(e, "cannot write '%s': gnuplot's picture stops at %lld bytes, before its end", path, size);
 }
 
 int plot_open(plot_job *j)
@@ -453,6 +487,8 @@ static int plot_end(plot_job *j, int rc)
         rc = gp_sync(j->gp, &j->e);
     gp_close(j->gp);
     j->gp = NULL;
+    if (rc == GS_OK)
+        rc = png_whole(j->tmp, j->path, &j->e);
     gs_err ce;
     if (file_temp_commit(&j->target, j->tmp, rc, &ce) != GS_OK && rc == GS_OK) {
         j->e = ce;
