@@ -94,8 +94,8 @@ check-sanitize: deps
 		$(SAN_B)/gearscope $(SAN_B)/unit_tests
 	@sh tests/sanitize.sh $(SAN_B)
 
-# make check-valgrind: memcheck on a shortened commands/paper.gsc (not in
-# CI: minutes under valgrind; tests/valgrind.sh, docs/reliability.md)
+# make check-valgrind: memcheck on a shortened commands/paper.gsc (in .ci/run
+# after check-sanitize: about 6 min; tests/valgrind.sh, docs/reliability.md)
 check-valgrind: deps
 	@$(MAKE) --no-print-directory all
 	@sh tests/valgrind.sh

@@ -4,12 +4,15 @@
 # ones with apt-get, as root or through sudo, and fails with a clear message
 # when it cannot.  python3-numpy/scipy run the Python twin of the dynamic
 # model, which make check uses as an independent reference; tmux drives the
-# dashboard in its tests (tests/tui.exp).
+# dashboard in its tests (tests/tui.exp); valgrind runs make check-valgrind
+# in CI; util-linux gives setpriv (a test as nobody) and prlimit (a
+# file-size limit), mount gives the small tmpfs of tests/faults2.exp.
 set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
       libmatio-dev libsndfile1-dev
-      gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc"
+      gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc
+      valgrind util-linux mount"
 
 missing=""
 for p in $pkgs; do
