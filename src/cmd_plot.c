@@ -98,7 +98,7 @@ static int png_whole(const char *tmp, const char *path, gs_err *e)
     int fd = open(tmp, O_RDONLY);
     if (fd < 0)
         return gs_fail(e, "cannot read back the picture for '%s': %s", path, strerror(errno));
-    struct stat st;
+    struct stat st = {0};
     unsigned char head[8], tail[12];
     int whole = fstat(fd, &st) == 0 && st.st_size >= 20 && pread(fd, head, 8, 0) == 8 &&
                 pread(fd, tail, 12, st.st_size - 12) == 12 && !memcmp(head, sig, 8) && !memcmp(tail, iend, 12);
