@@ -170,7 +170,8 @@ static int analysis_options(gs_ctx *ctx, const char *cmd, const opt_def *opts, i
 {
     if (opts_parse(cmd, opts, argc, argv, request, &ctx->err) != GS_OK)
         return GS_ERR;
-    csv_command_line(buf, n, cmd, argc, argv);
+    if (csv_command_line(buf, n, cmd, argc, argv, &ctx->err) != GS_OK)
+        return GS_ERR;
     *command = buf;
     return GS_OK;
 }
@@ -562,14 +563,17 @@ static int view_begin(gs_ctx *ctx, const char *what, const view_meta *m, int arg
         return cmd_fail(ctx, "export %s: the %s is of earlier signals than the present ones; compute it "
                         "again (%s)", what, what, what);
     *path = rq.file.v;
-    char command[1024], head[64];
+    char head[64];
     snprintf(head, sizeof head, "export %s", what);
-    csv_command_line(command, sizeof command, head, argc, argv);
+    char *command = csv_command_text(head, argc, argv);    /* whole, however long */
+    if (!command)
+        return cmd_fail(ctx, "%s: out of memory", head);
     gs_err e;
     /* a run's signal: the parameters of that run; an imported one: its file */
-    if (csv_begin(d, s, &s->run_params, command, view_params_shown,
-                  m->from_run ? (int)(sizeof view_params_shown / sizeof view_params_shown[0]) : 0,
-                  &e) != GS_OK)
+    int rc = csv_begin(d, s, &s->run_params, command, view_params_shown,
+                       m->from_run ? (int)(sizeof view_params_shown / sizeof view_params_shown[0]) : 0, &e);
+    free(command);
+    if (rc != GS_OK)
         return cmd_fail_err(ctx, &e);
     if (!m->from_run)
         fprintf(d->f, "# imported: %s\n", m->origin);

@@ -7,6 +7,7 @@
 #include "view_ops.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -25,7 +26,8 @@ static int options(gs_ctx *ctx, const char *cmd, const opt_def *opts, int argc, 
 {
     if (opts_parse(cmd, opts, argc, argv, rq, &ctx->err) != GS_OK)
         return GS_ERR;
-    csv_command_line(buf, n, cmd, argc, argv);
+    if (csv_command_line(buf, n, cmd, argc, argv, &ctx->err) != GS_OK)
+        return GS_ERR;
     *command = buf;
     return GS_OK;
 }
@@ -200,13 +202,16 @@ int export_indicators(gs_ctx *ctx, int argc, lex_word *argv)
     indicators_request rq = {0};
     if (export_parse(ctx, "indicators", indicators_options, argc, argv, &rq, &rq.file) != GS_OK)
         return GS_ERR;
-    char line[512];
-    csv_command_line(line, sizeof line, "export indicators", argc, argv);
+    char *line = csv_command_text("export indicators", argc, argv);    /* whole, however long */
+    if (!line)
+        return cmd_fail(ctx, "export indicators: out of memory");
     rq.command = line;
     indicators_table t;
-    if (view_indicators_compute(ctx->session, &rq, &t, &ctx->err) != GS_OK)
-        return GS_ERR;
-    if (write_csv(ctx, &t, line, rq.file.v) != GS_OK)
+    int rc = view_indicators_compute(ctx->session, &rq, &t, &ctx->err);
+    if (rc == GS_OK)
+        rc = write_csv(ctx, &t, line, rq.file.v);
+    free(line);
+    if (rc != GS_OK)
         return GS_ERR;
     fprintf(ctx->out, "export: %d signal%s x %d indicators to %s\n", t.ncols, t.ncols == 1 ? "" : "s",
             INDICATOR_ROWS, rq.file.v);

@@ -19,7 +19,8 @@ static int dsp_options(gs_ctx *ctx, const char *cmd, const opt_def *opts, int ar
 {
     if (opts_parse(cmd, opts, argc, argv, request, &ctx->err) != GS_OK)
         return GS_ERR;
-    csv_command_line(buf, n, cmd, argc, argv);
+    if (csv_command_line(buf, n, cmd, argc, argv, &ctx->err) != GS_OK)
+        return GS_ERR;
     *command = buf;
     return GS_OK;
 }

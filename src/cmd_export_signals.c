@@ -110,12 +110,15 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
                 col[i].name = unique[i];
                 break;
             }
-    char command[1024];
-    csv_command_line(command, sizeof command, cmd, argc, argv);
+    char *command = csv_command_text(cmd, argc, argv);     /* whole, however long */
+    if (!command)
+        return cmd_fail(ctx, "%s: out of memory", cmd);
     const gs_params *runp = session_params_of_set(s, first);
     csv_doc d;
-    if (csv_begin(&d, s, runp ? runp : &s->params, command, run_params_shown,
-                  runp ? (int)(sizeof run_params_shown / sizeof run_params_shown[0]) : 0, &e) != GS_OK)
+    int rc = csv_begin(&d, s, runp ? runp : &s->params, command, run_params_shown,
+                       runp ? (int)(sizeof run_params_shown / sizeof run_params_shown[0]) : 0, &e);
+    free(command);
+    if (rc != GS_OK)
         return cmd_fail_err(ctx, &e);
     if (!first->from_run)
         fprintf(d.f, "# set: %s, %s from %s\n", first->name, first->format, first->origin);
@@ -129,7 +132,7 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     d.f = NULL;
     export_spec spec = {fmt, rq.file.v, params_int(&s->params, P_OVERWRITE), col, nref, d.text};
     double fullscale = 1;
-    int rc = export_write(&spec, &fullscale, &e);
+    rc = export_write(&spec, &fullscale, &e);
     csv_discard(&d);
     if (rc != GS_OK)
         return cmd_fail(ctx, "export signals: %s", e.msg);

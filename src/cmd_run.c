@@ -251,11 +251,14 @@ int export_campbell(gs_ctx *ctx, int argc, lex_word *argv)
     if (campbell_get(ctx, "export campbell", rq.rpm.v, &c) != GS_OK)
         return GS_ERR;
     gs_err e;
-    char command[1024];
-    csv_command_line(command, sizeof command, "export campbell", argc, argv);
+    char *command = csv_command_text("export campbell", argc, argv);   /* whole, however long */
+    if (!command)
+        return cmd_fail(ctx, "export campbell: out of memory");
     static const param_id shown[] = {P_Z1, P_Z2, P_Z3, P_Z4, P_DRIVE, P_ZETA_M, P_KP, P_KS, P_KG};
     csv_doc d;
-    if (csv_begin(&d, s, &s->params, command, shown, (int)(sizeof shown / sizeof shown[0]), &e) != GS_OK)
+    int rc = csv_begin(&d, s, &s->params, command, shown, (int)(sizeof shown / sizeof shown[0]), &e);
+    free(command);
+    if (rc != GS_OK)
         return cmd_fail_err(ctx, &e);
     fprintf(d.f, "rpm [rpm]");
     for (int i = 0; i < CAMPBELL_LINES; i++)

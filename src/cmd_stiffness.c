@@ -157,11 +157,16 @@ int export_stiffness(gs_ctx *ctx, int argc, lex_word *argv)
     if (stiffness_curves_get(ctx, "export stiffness", rq.ecc.v, &c) != GS_OK)
         return GS_ERR;
     gs_err e;
-    char command[1024];
-    csv_command_line(command, sizeof command, "export stiffness", argc, argv);
+    char *command = csv_command_text("export stiffness", argc, argv);  /* whole, however long */
+    if (!command) {
+        stiffness_curves_free(&c);
+        return cmd_fail(ctx, "export stiffness: out of memory");
+    }
     csv_doc d;
-    if (csv_begin(&d, s, &s->params, command, stiffness_params,
-                  (int)(sizeof stiffness_params / sizeof stiffness_params[0]), &e) != GS_OK) {
+    int rc = csv_begin(&d, s, &s->params, command, stiffness_params,
+                       (int)(sizeof stiffness_params / sizeof stiffness_params[0]), &e);
+    free(command);
+    if (rc != GS_OK) {
         stiffness_curves_free(&c);
         return cmd_fail_err(ctx, &e);
     }

@@ -6,21 +6,52 @@
 #include <string.h>
 #include <sys/stat.h>
 
-void csv_command_line(char *command, size_t size, const char *head, int argc, const lex_word *argv)
+char *csv_command_text(const char *head, int argc, const lex_word *argv)
 {
-    snprintf(command, size, "%s", head);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f)
+        return NULL;
+    fputs(head, f);
     for (int i = 0; i < argc; i++) {
-        char q[600], word[700];
-        if (argv[i].eq > 0) {
-            lex_quote(argv[i].text + argv[i].eq + 1, q, sizeof q);
-            snprintf(word, sizeof word, " %.*s=%s", argv[i].eq, argv[i].text, q);
-        } else {
-            lex_quote(argv[i].text, q, sizeof q);
-            snprintf(word, sizeof word, " %s", q);
+        /* quoted, a word takes at most 2 bytes a byte and its two quotes */
+        const char *w = argv[i].eq > 0 ? argv[i].text + argv[i].eq + 1 : argv[i].text;
+        size_t n = 2 * strlen(w) + 3;
+        char *q = malloc(n);
+        if (!q) {
+            fclose(f);
+            free(text);
+            return NULL;
         }
-        if (strlen(command) + strlen(word) + 1 < size)
-            strcat(command, word);
+        lex_quote(w, q, n);
+        if (argv[i].eq > 0)
+            fprintf(f, " %.*s=%s", argv[i].eq, argv[i].text, q);
+        else
+            fprintf(f, " %s", q);
+        free(q);
     }
+    if (fclose(f) != 0) {
+        free(text);
+        return NULL;
+    }
+    return text;
+}
+
+int csv_command_line(char *buf, size_t n, const char *head, int argc, const lex_word *argv, gs_err *e)
+{
+    char *text = csv_command_text(head, argc, argv);
+    if (!text)
+        return gs_fail(e, "%s: out of memory", head);
+    size_t len = strlen(text);
+    if (len >= n) {
+        free(text);
+        return gs_fail(e, "%s: the command line is %zu bytes, longer than the %zu a view keeps as its "
+                       "provenance", head, len, n - 1);
+    }
+    memcpy(buf, text, len + 1);
+    free(text);
+    return GS_OK;
 }
 
 int csv_begin(csv_doc *d, const gs_session *s, const gs_params *p, const char *command,

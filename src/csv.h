@@ -28,8 +28,13 @@ int csv_begin(csv_doc *d, const gs_session *s, const gs_params *p, const char *c
               const param_id *ids, int n, gs_err *e);
 
 /* The command line of an export, rebuilt from its words so that it runs
- * again (values quoted where needed). */
-void csv_command_line(char *buf, size_t n, const char *head, int argc, const lex_word *argv);
+ * again (values quoted where needed), whole: malloc'd (the caller frees
+ * it), NULL when out of memory. */
+char *csv_command_text(const char *head, int argc, const lex_word *argv);
+/* The same into buf (a view's fixed provenance), never cut: GS_ERR ("HEAD:
+ * the command line is N bytes, longer than the M a view keeps as its
+ * provenance") when it does not fit in n - 1 bytes. */
+int csv_command_line(char *buf, size_t n, const char *head, int argc, const lex_word *argv, gs_err *e);
 
 /* Check the target, write atomically, free the document (also on error). */
 int csv_commit(csv_doc *d, const char *path, int overwrite, gs_err *e);
