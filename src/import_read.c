@@ -51,9 +51,14 @@ int import_read(const char *path, gs_sigset *set, import_info *info, gs_err *e)
         rc = import_read_uff(path, set, info, e);
     else
         rc = import_read_csv(path, set, info, e);
+    /* a path open() took is shorter than PATH_MAX, the origin's size:
+     * refused, never cut, should that ever not hold */
+    if (rc == GS_OK && strlen(path) >= sizeof set->origin)
+        rc = gs_fail(e, "file name '%.32s...' is %zu bytes, longer than the %zu a set's origin keeps", path,
+                     strlen(path), sizeof set->origin - 1);
     if (rc != GS_OK)
         sigset_free(set);
     else
-        snprintf(set->origin, sizeof set->origin, "%s", path);
+        memcpy(set->origin, path, strlen(path) + 1);
     return rc;
 }

@@ -17,6 +17,7 @@
 #ifndef SIGSET_H
 #define SIGSET_H
 
+#include <limits.h>
 #include <stddef.h>
 
 #include "gs.h"
@@ -62,7 +63,7 @@ typedef enum speed_kind {
 typedef struct gs_sigset {
     char name[SIGSET_NAME_MAX];
     int from_run;           /* made by the model (else read from a file) */
-    char origin[1024];      /* the file, or "run" with its command */
+    char origin[PATH_MAX];  /* the file (any path open() takes: never cut), or "the model (session S)" */
     char format[24];        /* "CSV", "MAT v5", "WAV", "UFF 58", "model" ... */
     unsigned serial;        /* unique in the session: views name the set state they came from */
     signal_set *run;        /* a run's signals (owned; their names are signal_name's), or NULL */

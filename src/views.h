@@ -27,7 +27,7 @@ typedef struct view_meta {
     double rpm_lo, rpm_hi, rpm_mean;   /* the speed over the span; 0 when unknown */
     unsigned serial;        /* of the signal it came from (sig_column.serial, or its run set's) */
     char command[512];
-    char origin[256];       /* an imported signal's file */
+    char origin[PATH_MAX];  /* an imported signal's file, whole (as its set's origin) */
 } view_meta;
 
 typedef struct analysis_views {
