@@ -68,13 +68,25 @@ int plot_fail(plot_job *j, const char *fmt, ...)
 
 static int parse_size(plot_job *j, const char *text)
 {
-    int w, h;
-    char tail;
-    if (sscanf(text, "%dx%d%c", &w, &h, &tail) != 2 || w < 200 || h < 150 || w > 8000 || h > 8000)
+    /* digits only, each checked for range before it becomes an int
+     * (sscanf's %d overflowing is undefined): 200x150 .. 8000x8000 */
+    long wh[2] = {0, 0};
+    const char *c = text;
+    int ok = 1;
+    for (int i = 0; i < 2 && ok; i++) {
+        char *end;
+        errno = 0;
+        ok = *c >= '0' && *c <= '9';
+        wh[i] = ok ? strtol(c, &end, 10) : 0;
+        ok = ok && !errno && *end == (i == 0 ? 'x' : '\0');
+        c = ok ? end + 1 : c;
+    }
+    long w = wh[0], h = wh[1];
+    if (!ok || w < 200 || h < 150 || w > 8000 || h > 8000)
         return cmd_fail(j->ctx, "plot %s: size takes WxH in pixels, from 200x150 to 8000x8000, got '%s'",
                         j->kind, text);
-    j->width = w;
-    j->height = h;
+    j->width = (int)w;
+    j->height = (int)h;
     return GS_OK;
 }
 

@@ -7,9 +7,12 @@
 #include "view_ops.h"
 #include "strutil.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#define RPMMAP_ORDER_MAX 10000.0    /* as teeth= (10000): a mesh order of the pinion shaft and beyond */
 
 int plot_axis_range(plot_job *j, const double *axis, size_t n, const char *unit, size_t *k0, size_t *k1)
 {
@@ -291,17 +294,26 @@ int plot_kind_rpmmap(plot_job *j)
         order_names[2] = "fm2";
         norders = m->from_run ? 3 : 0;
     } else if (strcmp(list_text, "none")) {
-        char list[256];
-        str_copy(list, list_text, sizeof list);
-        for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        char *list = strdup(list_text);     /* whole: a cut list would read as other numbers */
+        if (!list)
+            return plot_fail(j, "plot rpmmap: out of memory");
+        int bad = 0;
+        for (char *save, *tok = strtok_r(list, ",", &save); tok && !bad; tok = strtok_r(NULL, ",", &save)) {
             char *end;
+            errno = 0;
             double o = strtod(tok, &end);
-            if (*end || !(o > 0) || norders == 8)
-                return plot_fail(j, "plot rpmmap: orders= takes up to 8 positive numbers or none, got '%s'", list_text);
-            snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
-            order_names[norders] = order_text[norders];
-            orders[norders++] = o;
+            /* finite and in range: 1e999 (inf), nan, 1e-400 (ERANGE) refused */
+            bad = *end || errno || !isfinite(o) || !(o > 0) || o > RPMMAP_ORDER_MAX || norders == 8;
+            if (!bad) {
+                snprintf(order_text[norders], sizeof order_text[0], "order %g", o);
+                order_names[norders] = order_text[norders];
+                orders[norders++] = o;
+            }
         }
+        free(list);
+        if (bad || norders == 0)
+            return plot_fail(j, "plot rpmmap: orders= takes up to 8 numbers above 0 and at most %g (orders of the "
+                             "pinion shaft, comma separated) or none, got '%s'", RPMMAP_ORDER_MAX, list_text);
     }
     if (plot_open(j) != GS_OK)
         return GS_ERR;

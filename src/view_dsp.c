@@ -9,6 +9,7 @@
 #include "session_ops.h"
 #include "view_ops.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,8 +41,9 @@ static int band_edge(const char *text, int per_sample, double *hz)
 {
     if (per_sample) {
         char *end;
-        *hz = strtod(text, &end);
-        return *text && !*end && isfinite(*hz) ? GS_OK : GS_ERR;
+        errno = 0;
+        *hz = strtod(text, &end);     /* ERANGE: 1e-400 is not a frequency of 0 */
+        return *text && !*end && !errno && isfinite(*hz) ? GS_OK : GS_ERR;
     }
     gs_err pe;
     return quantity_parse(text, Q_FREQ, "Hz", "band", hz, &pe);
@@ -49,12 +51,16 @@ static int band_edge(const char *text, int per_sample, double *hz)
 
 int view_band_parse(const char *cmd, const char *text, int per_sample, double band[2], gs_err *e)
 {
-    char buf[128];
-    str_copy(buf, text, sizeof buf);
+    char *buf = strdup(text);  /* whole: a cut band would read as other numbers */
+    if (!buf)
+        return gs_fail(e, "%s: out of memory", cmd);
     char *colon = strchr(buf, ':');
     if (colon)
         *colon = '\0';
-    if (!colon || band_edge(buf, per_sample, &band[0]) != GS_OK || band_edge(colon + 1, per_sample, &band[1]) != GS_OK)
+    int bad = !colon || band_edge(buf, per_sample, &band[0]) != GS_OK ||
+              band_edge(colon + 1, per_sample, &band[1]) != GS_OK;
+    free(buf);
+    if (bad)
         return per_sample ? gs_fail(e, "%s: band must be LO:HI in cycles/sample (0.1:0.2; no sampling rate), got "
                                     "'%s'", cmd, text)
                           : gs_fail(e, "%s: band must be LO:HI in Hz (2000:4000 or 2kHz:4kHz), got '%s'", cmd, text);
