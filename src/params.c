@@ -159,8 +159,15 @@ static int parse_number(const param_def *d, const char *text, double *si, gs_err
         range_phrase(d, range, sizeof range);
         return gs_fail(e, "%s must be %s, got %s", d->name, range, text);
     }
-    if (quantity_parse(text, d->kind, d->unit, d->name, &v, e) != GS_OK)
+    v = 0;
+    if (quantity_parse(text, d->kind, d->unit, d->name, &v, e) != GS_OK) {
+        if (v == HUGE_VAL) {   /* 1e308km: past any range too, said as typed */
+            char range[96];
+            range_phrase(d, range, sizeof range);
+            return gs_fail(e, "%s must be %s, got %s", d->name, range, text);
+        }
         return GS_ERR;
+    }
     double f = factor_of(d);
     double shown = v / f;
     /* Compare in the display unit with a relative slack of a few ulps, so

@@ -148,6 +148,11 @@ int quantity_parse(const char *text, quantity_kind kind,
         return gs_fail(e, "%s takes %s, got '%s'", what, unit_choices(kind),
                        unit);
     }
+    if (!isfinite(v * f)) {
+        /* 1e308km: each part a double, the SI value past the largest */
+        *si = HUGE_VAL;
+        return gs_fail(e, "%s is past the largest number (about 1.8e308 in SI units), got '%s'", what, text);
+    }
     *si = v * f;
     return GS_OK;
 }

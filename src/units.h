@@ -43,7 +43,9 @@ const char *unit_kind_name(quantity_kind kind);
 
 /* Parse "50um", "50 um", "0.05mm", "1e-5" (display unit).  `what` names the
  * thing being set for the message ("ecc").  On success *si holds the SI
- * value. */
+ * value, always finite: a value whose SI value is past the largest double
+ * (1e308km) is refused ("ecc is past the largest number ..."), with *si
+ * set to HUGE_VAL so that a caller with a range may say that instead. */
 int quantity_parse(const char *text, quantity_kind kind,
                    const char *display_unit, const char *what,
                    double *si, gs_err *e);

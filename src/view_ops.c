@@ -215,8 +215,10 @@ int view_peaks_compute(gs_session *s, const peaks_request *rq, peaks_result *r, 
         char *end;
         errno = 0;
         double d = strtod(t, &end);
-        if (!*t || *end || errno || !isfinite(d))
-            return gs_fail(e, "peaks: min_db must be a level in dB re %g %s, got '%s'", sm->ref, sm->unit, t);
+        /* bounded so that the level, 10^(d/20), is a finite number */
+        if (!*t || *end || errno || !isfinite(d) || fabs(d) > PEAKS_MIN_DB_MAX)
+            return gs_fail(e, "peaks: min_db must be a level in dB re %g %s from %g to %g, got '%s'", sm->ref,
+                           sm->unit, -PEAKS_MIN_DB_MAX, PEAKS_MIN_DB_MAX, t);
         min_value = sm->ref * pow(10, d / (scale_is_power(full->opts.scale) ? 10 : 20));
     }
     /* the band: the bins [k0, k1) searched, each peak's neighbours inside */

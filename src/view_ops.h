@@ -66,6 +66,7 @@ void view_speed_over(const signal_view *sv, const view_span *sp, view_meta *m);
 
 /* Defaults that are not parameters; the option tables show them as text. */
 #define PEAKS_N_DEFAULT 10
+#define PEAKS_MIN_DB_MAX 1000.0     /* min_db= from -1000 to 1000 dB: its level 10^(d/20) is finite */
 #define STFT_NFFT_DEFAULT 1024
 #define WATERFALL_NFFT_DEFAULT 4096
 #define WATERFALL_SLICES_DEFAULT 20

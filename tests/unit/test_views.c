@@ -109,7 +109,7 @@ void test_views(void)
     check_str(v->peaks_m.command, "peaks n=3", "the peaks keep their command line");
     pq.min_db = (opt_text){1, "loud"};
     check_int(view_peaks_compute(&s, &pq, &pr, &e), GS_ERR, "min_db not a level fails");
-    check_str(e.msg, "peaks: min_db must be a level in dB re 1 m/s^2, got 'loud'", "min_db: the message");
+    check_str(e.msg, "peaks: min_db must be a level in dB re 1 m/s^2 from -1000 to 1000, got 'loud'", "min_db: the message");
     CHECK_REPORT(v->peaks == kept_peaks && v->npeaks == 3, "and leaves the last peaks");
 
     /* order tracking needs a speed signal */
