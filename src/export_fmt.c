@@ -225,34 +225,45 @@ static int write_snd(const export_spec *sp, double *fullscale, gs_err *e)
                 peak = fabs(sp->col[i].x[k]);
         }
     double fsc = pcm ? (peak > 0 ? peak : 1) * (8388608.0 / 8388607.0) : 1;
-    char comment[1024], line[256];
+    /* the first provenance line is "gearscope VERSION export", short and
+     * fixed; the names and units are as many as the signals: sized from them */
+    char line[256];
     first_line(sp->provenance, line, sizeof line);
-    size_t used = (size_t)snprintf(comment, sizeof comment, "%s; full scale = %.17g; names = ", line, fsc);
-    for (size_t i = 0; i < sp->ncols && used < sizeof comment; i++)
-        used += (size_t)snprintf(comment + used, sizeof comment - used, "%s%s", i ? "," : "", sp->col[i].name);
-    if (used < sizeof comment)
-        used += (size_t)snprintf(comment + used, sizeof comment - used, "; units = ");
-    for (size_t i = 0; i < sp->ncols && used < sizeof comment; i++)
-        used += (size_t)snprintf(comment + used, sizeof comment - used, "%s%s", i ? "," : "",
-                                 sp->col[i].unit ? sp->col[i].unit : "");
-    if (used >= sizeof comment)
-        return gs_fail(e, "%s: the names and units of %zu signals are too long for the file's comment", fmt,
-                       sp->ncols);
+    char *comment = NULL;
+    size_t clen = 0;
+    FILE *cf = open_memstream(&comment, &clen);
+    if (!cf)
+        return gs_fail(e, "out of memory");
+    fprintf(cf, "%s; full scale = %.17g; names = ", line, fsc);
+    for (size_t i = 0; i < sp->ncols; i++)
+        fprintf(cf, "%s%s", i ? "," : "", sp->col[i].name);
+    fprintf(cf, "; units = ");
+    for (size_t i = 0; i < sp->ncols; i++)
+        fprintf(cf, "%s%s", i ? "," : "", sp->col[i].unit ? sp->col[i].unit : "");
+    if (fclose(cf) != 0) {
+        free(comment);
+        return gs_fail(e, "out of memory");
+    }
     char tmp[PATH_MAX + 32];
     file_target t;
-    if (temp_beside(sp->path, &t, tmp, sizeof tmp, e) != GS_OK)
+    if (temp_beside(sp->path, &t, tmp, sizeof tmp, e) != GS_OK) {
+        free(comment);
         return GS_ERR;
+    }
     SF_INFO si = {0};
     si.samplerate = (int)c0->fs;
     si.channels = (int)sp->ncols;
     si.format = sp->format == EXPORT_FLAC ? SF_FORMAT_FLAC | SF_FORMAT_PCM_24
                 : pcm ? SF_FORMAT_WAV | SF_FORMAT_PCM_24 : SF_FORMAT_WAV | SF_FORMAT_FLOAT;
     SNDFILE *s = sf_open(tmp, SFM_WRITE, &si);
-    if (!s)
+    if (!s) {
+        free(comment);
         return finish(&t, tmp, gs_fail(e, "cannot write '%s' as %s: %s", sp->path, fmt, sf_strerror(NULL)), e);
+    }
     int rc = GS_OK;
     if (sf_set_string(s, SF_STR_COMMENT, comment) != 0 || sf_set_string(s, SF_STR_SOFTWARE, line) != 0)
         rc = gs_fail(e, "cannot write '%s' as %s: its comment is refused (%s)", sp->path, fmt, sf_strerror(s));
+    free(comment);      /* sf_set_string keeps its own copy */
     size_t ch = sp->ncols, block = 4096;
     int *qi = pcm ? malloc(block * ch * sizeof *qi) : NULL;
     double *qd = pcm ? NULL : malloc(block * ch * sizeof *qd);

@@ -11,6 +11,7 @@
 #include "import.h"
 #include "strutil.h"
 
+#include <math.h>
 #include <sndfile.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -54,21 +55,17 @@ static int riff_truncated(const char *path, long long *said, long long *is)
     return cut;
 }
 
-/* "key = value" inside a "; " separated comment; value copied up to ';' */
-static int comment_field(const char *comment, const char *key, char *out, size_t size)
+/* "key = value" inside a "; " separated comment: the value up to ';',
+ * malloc'd whole (as long as the comment), or NULL when there is none */
+static char *comment_field(const char *comment, const char *key)
 {
     const char *p = strstr(comment, key);
     if (!p)
-        return 0;
+        return NULL;
     p += strlen(key);
     while (*p == ' ' || *p == '=')
         p++;
-    size_t n = strcspn(p, ";");
-    if (n >= size)
-        n = size - 1;
-    memcpy(out, p, n);
-    out[n] = 0;
-    return 1;
+    return strndup(p, strcspn(p, ";"));
 }
 
 /* the i-th comma separated item of list, or "" */
@@ -84,7 +81,7 @@ static void list_item(const char *list, size_t i, char *out, size_t size)
         return;
     size_t n = strcspn(list, ",");
     if (n >= size)
-        n = size - 1;
+        return;     /* too long to be a name or a unit: "", never a cut one */
     memcpy(out, list, n);
     out[n] = 0;
 }
@@ -134,16 +131,16 @@ int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err 
     if (rc == GS_OK && got != n)
         rc = gs_fail(e, "'%s' is truncated or damaged: %zu of its %zu frames could be read", path, got, n);
     const char *comment = sf_get_string(f, SF_STR_COMMENT);
-    char fullscale[64] = "", names[600] = "", units[400] = "";
+    char *fullscale = NULL, *names = NULL, *units = NULL;
     double scale = 1;
     if (comment && !strncmp(comment, "gearscope", 9)) {
-        if (comment_field(comment, "full scale", fullscale, sizeof fullscale))
+        if ((fullscale = comment_field(comment, "full scale")) != NULL)
             scale = strtod(fullscale, NULL);
-        if (!(scale > 0))
+        if (!(scale > 0) || !isfinite(scale))
             scale = 1;
-        comment_field(comment, "names", names, sizeof names);
-        comment_field(comment, "units", units, sizeof units);
-        if (fullscale[0])
+        names = comment_field(comment, "names");
+        units = comment_field(comment, "units");
+        if (fullscale && fullscale[0])
             snprintf(info->note, sizeof info->note, "full scale %s from the file's comment", fullscale);
     }
     for (size_t c = 0; rc == GS_OK && c < ch; c++) {
@@ -163,6 +160,9 @@ int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err 
         if ((rc = sigset_add(set, name, unit, x, n, (double)si.samplerate, 0, DOM_TIME, src, e)) != GS_OK)
             free(x);
     }
+    free(fullscale);
+    free(names);
+    free(units);
     free(inter);
     sf_close(f);
     if (rc == GS_OK)
