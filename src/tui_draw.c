@@ -93,12 +93,17 @@ static int put(int y, int x, int w, const char *s, attr_t a)
 {
     if (w <= 0)
         return 0;
-    wchar_t ws[1024];
-    size_t n = mbstowcs(ws, s, 1023);
+    /* converted whole, then cut to the w columns of the field: a screen
+     * line shows what fits, on purpose (the log wraps instead) */
+    size_t bytes = strlen(s);
+    wchar_t *ws = malloc((bytes + 1) * sizeof *ws);
+    if (!ws)
+        return 0;
+    size_t n = mbstowcs(ws, s, bytes + 1);
     if (n == (size_t)-1) {
         /* not valid in this locale: show the bytes that are ASCII */
         n = 0;
-        for (; *s && n < 1023; s++)
+        for (; *s; s++)
             ws[n++] = (unsigned char)*s < 128 ? (wchar_t)*s : L'?';
     }
     ws[n] = 0;
@@ -115,6 +120,7 @@ static int put(int y, int x, int w, const char *s, attr_t a)
     attrset(a);
     mvaddnwstr(y, x, ws, (int)k);
     attrset(A_NORMAL);
+    free(ws);
     return used;
 }
 
@@ -535,8 +541,7 @@ static void draw_plot(tui_state *t, rect r)
 /* The screen rows a log line takes at width w. */
 static int wrapped_rows(const char *s, int w)
 {
-    wchar_t ws[2048];
-    size_t n = mbstowcs(ws, s, 2047);
+    size_t n = mbstowcs(NULL, s, 0);    /* counted whole: a long line wraps, never cut */
     if (n == (size_t)-1)
         n = strlen(s);
     return n == 0 ? 1 : (int)((n + (size_t)w - 1) / (size_t)w);
@@ -561,11 +566,16 @@ static void draw_log(tui_state *t, rect r)
     for (int i = t->log.n - 1; i >= 0 && y > r.y; i--) {
         const tui_log_line *ln = tui_log_get(&t->log, i);
         int nr = wrapped_rows(ln->text, w);
-        wchar_t ws[2048];
-        size_t n = mbstowcs(ws, ln->text, 2047);
+        /* the whole line (as wrapped_rows counted it): at most a wide
+         * character a byte */
+        size_t bytes = strlen(ln->text);
+        wchar_t *ws = malloc((bytes + 1) * sizeof *ws);
+        if (!ws)
+            break;
+        size_t n = mbstowcs(ws, ln->text, bytes + 1);
         if (n == (size_t)-1) {
             n = 0;
-            for (const char *c = ln->text; *c && n < 2047; c++)
+            for (const char *c = ln->text; *c; c++)
                 ws[n++] = (unsigned char)*c < 128 ? (wchar_t)*c : L'?';
         }
         attr_t a = ln->cls == LOG_ERR ? colour(t, C_ERR) | A_BOLD
@@ -583,6 +593,7 @@ static void draw_log(tui_state *t, rect r)
             attrset(A_NORMAL);
             y--;
         }
+        free(ws);
     }
 }
 

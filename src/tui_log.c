@@ -79,9 +79,19 @@ void tui_log_add(tui_log *l, int cls, const char *text)
 
 void tui_log_vaddf(tui_log *l, int cls, const char *fmt, va_list ap)
 {
-    char buf[2048];
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    tui_log_add(l, cls, buf);
+    /* sized from the text: a log line is never cut (the screen wraps it) */
+    va_list again;
+    va_copy(again, ap);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    char *buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (buf) {
+        vsnprintf(buf, (size_t)n + 1, fmt, again);
+        tui_log_add(l, cls, buf);
+        free(buf);
+    } else {
+        tui_log_add(l, LOG_ERR, "(out of memory for a log line)");
+    }
+    va_end(again);
 }
 
 void tui_log_addf(tui_log *l, int cls, const char *fmt, ...)
