@@ -118,9 +118,13 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
     /* columns= : which, in what order */
     size_t keep[SIGSET_COLS_MAX], nkeep = 0;
     if (o->columns) {
-        char list[1024];
-        str_copy(list, o->columns, sizeof list);
-        for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        /* whole: 64 names of 31 bytes do not fit in a fixed list, and a
+         * name cut at its end could be another column's */
+        char *list = strdup(o->columns);
+        if (!list)
+            return gs_fail(e, "out of memory");
+        int rc = GS_OK;
+        for (char *save, *tok = strtok_r(list, ",", &save); tok && rc == GS_OK; tok = strtok_r(NULL, ",", &save)) {
             size_t i;
             for (i = 0; i < set->ncols && strcmp(set->col[i].name, tok); i++)
                 ;
@@ -128,14 +132,18 @@ int import_apply(gs_sigset *set, const import_info *info, const import_opts *o, 
                 char has[600] = "";
                 for (size_t j = 0; j < set->ncols; j++)
                     import_list_add(has, sizeof has, "%s", set->col[j].name);
-                return gs_fail(e, "'%s' has no column '%s' (it has: %s)", set->origin, tok, has);
+                rc = gs_fail(e, "'%s' has no column '%s' (it has: %s)", set->origin, tok, has);
+                break;
             }
-            for (size_t j = 0; j < nkeep; j++)
+            for (size_t j = 0; j < nkeep && rc == GS_OK; j++)
                 if (keep[j] == i)
-                    return gs_fail(e, "columns= names '%s' twice", tok);
-            if (nkeep < SIGSET_COLS_MAX)
+                    rc = gs_fail(e, "columns= names '%s' twice", tok);
+            if (rc == GS_OK && nkeep < SIGSET_COLS_MAX)
                 keep[nkeep++] = i;
         }
+        free(list);
+        if (rc != GS_OK)
+            return GS_ERR;
         if (nkeep == 0)
             return gs_fail(e, "columns= names no column");
     } else
