@@ -118,24 +118,33 @@ static int add_values(int id)
     return 1;
 }
 
+static char **complete_words(const char *text, int start, int seg, char **words, int nw);
+
 static char **complete(const char *text, int start, int end)
 {
     (void)end;
     ncandidates = 0;
     rl_attempted_completion_over = 1;
 
-    /* The words of the current command before the one being completed. */
+    /* The words of the current command before the one being completed,
+     * whole however long the line (a fixed 1024 bytes cut them) */
     int seg = start;
     while (seg > 0 && rl_line_buffer[seg - 1] != ';')
         seg--;
-    char head[1024];
-    size_t hl = (size_t)(start - seg) < sizeof head - 1 ? (size_t)(start - seg) : sizeof head - 1;
-    memcpy(head, rl_line_buffer + seg, hl);
-    head[hl] = '\0';
+    char *head = strndup(rl_line_buffer + seg, (size_t)(start - seg));
+    if (!head)
+        return NULL;
     char *words[64];
     int nw = 0;
     for (char *tok = strtok(head, " \t"); tok && nw < 64; tok = strtok(NULL, " \t"))
         words[nw++] = tok;
+    char **matches = complete_words(text, start, seg, words, nw);
+    free(head);
+    return matches;
+}
+
+static char **complete_words(const char *text, int start, int seg, char **words, int nw)
+{
     /* "file=" options complete file names whatever the command */
     if (start > 0 && rl_line_buffer[start - 1] == '=') {
         int k = start - 1;
