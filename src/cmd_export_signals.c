@@ -68,15 +68,25 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     static char refs[EXPORT_MAX][2 * SIGSET_NAME_MAX + 2];
     size_t nref = 0;
     if (rq.signals.given) {
-        char buf[2048];
-        str_copy(buf, rq.signals.v, sizeof buf);
+        /* whole: 88 SET.NAME references do not fit a fixed list; a
+         * reference too long to be one is refused, never cut into another */
+        char *buf = strdup(rq.signals.v);
+        if (!buf)
+            return cmd_fail(ctx, "export signals: out of memory");
         for (char *save, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
             const char *dot = strchr(tok, '.');
             if (!strcmp(dot ? dot + 1 : tok, "t"))
                 continue;   /* the time axis is written with the signals */
+            if (strlen(tok) >= sizeof refs[0]) {
+                int rc = cmd_fail(ctx, "export signals: '%s' is not a signal (NAME or SET.NAME, each at most %d)",
+                                  tok, SIGSET_NAME_MAX - 1);
+                free(buf);
+                return rc;
+            }
             if (nref < EXPORT_MAX)
                 str_copy(refs[nref++], tok, sizeof refs[0]);
         }
+        free(buf);
         if (nref == 0)
             return cmd_fail(ctx, "export signals: signals= names none besides t (for example signals=ay1,dte1)");
     } else {

@@ -167,14 +167,20 @@ int plot_open(plot_job *j)
         const gs_sigset *set = j->set;
         if (!set && j->m && j->m->set[0])
             set = session_set_find_const(s, j->m->set);
+        /* outdir whole (it was cut at 800 bytes: the picture went to
+         * another directory); the names are as long as their buffers */
+        int n;
         if (j->name_base[0])
-            snprintf(j->path, sizeof j->path, "%.800s/%.95s-%s.png", dir, j->name_base, kind);
+            n = snprintf(j->path, sizeof j->path, "%s/%s-%s.png", dir, j->name_base, kind);
         else if (set && !set->from_run)
-            snprintf(j->path, sizeof j->path, "%.800s/%.31s-%s.png", dir, set->name, kind);
+            n = snprintf(j->path, sizeof j->path, "%s/%s-%s.png", dir, set->name, kind);
         else if (set && strcmp(set->name, "run"))
-            snprintf(j->path, sizeof j->path, "%.800s/%.127s-%.31s-%s.png", dir, s->name, set->name, kind);
+            n = snprintf(j->path, sizeof j->path, "%s/%s-%s-%s.png", dir, s->name, set->name, kind);
         else
-            snprintf(j->path, sizeof j->path, "%.800s/%.127s-%s.png", dir, s->name, kind);
+            n = snprintf(j->path, sizeof j->path, "%s/%s-%s.png", dir, s->name, kind);
+        if (n < 0 || (size_t)n >= sizeof j->path)
+            return cmd_fail(ctx, "plot %s: the picture's path in outdir '%.32s...' would be %d bytes, longer than "
+                            "the %zu the system allows (PATH_MAX)", kind, dir, n, sizeof j->path - 1);
     }
     /* a quoted path, or the refusal that names what is not allowed */
     char q[2 * PATH_MAX + 8];
@@ -597,23 +603,32 @@ int plot_kind_time(plot_job *j)
     const char *signals = j->rq->signals.v;
     if (s->nsets == 0)
         return plot_fail(j, "plot time: no signals yet: run the model (run) or import a file (import)");
-    char list[512];
-    str_copy(list, signals ? signals : params_text(&s->params, P_SIGNAL), sizeof list);
+    /* whole: a list cut at a fixed size would lose what is past it */
+    char *list = strdup(signals ? signals : params_text(&s->params, P_SIGNAL));
+    if (!list)
+        return plot_fail(j, "plot time: out of memory");
     signal_view sv[8];
     int nc = 0;
     for (char *save, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (nc == 8)
+        if (nc == 8) {
+            free(list);
             return plot_fail(j, "plot time: at most 8 signals in one picture");
+        }
         gs_err fe;
-        if (view_find_signal(s, "plot time", tok, &sv[nc], &fe) != GS_OK)
+        if (view_find_signal(s, "plot time", tok, &sv[nc], &fe) != GS_OK) {
+            free(list);
             return plot_fail(j, "%s", fe.msg);
-        if (nc && (sv[nc].per_sample != sv[0].per_sample || sv[nc].domain != sv[0].domain))
+        }
+        if (nc && (sv[nc].per_sample != sv[0].per_sample || sv[nc].domain != sv[0].domain)) {
+            free(list);
             return plot_fail(j, "plot time: '%s' and '%s' have different abscissas (%s and %s); plot them apart",
                              sv[0].ref, sv[nc].ref,
                              sv[0].per_sample ? "samples" : sv[0].domain == DOM_ANGLE ? "revolutions" : "time",
                              sv[nc].per_sample ? "samples" : sv[nc].domain == DOM_ANGLE ? "revolutions" : "time");
+        }
         nc++;
     }
+    free(list);
     if (nc == 0)
         return plot_fail(j, "plot time: signals= names none");
     /* a picture of one set is named after it */

@@ -245,8 +245,9 @@ int plot_spectral_kind(plot_job *j, spectral_kind k, const char *what, const cha
     const spectrum *sps[PLOT_OVERLAYS_MAX];
     const view_meta *mps[PLOT_OVERLAYS_MAX];
     int n = 0, rc = GS_OK;
-    char list[512];
-    str_copy(list, j->rq->signals.v, sizeof list);
+    char *list = strdup(j->rq->signals.v);     /* whole: nothing past a fixed size lost */
+    if (!list)
+        return plot_fail(j, "plot %s: out of memory", j->kind);
     for (char *save, *tok = strtok_r(list, ",", &save); tok && rc == GS_OK; tok = strtok_r(NULL, ",", &save)) {
         if (n == PLOT_OVERLAYS_MAX) {
             rc = plot_fail(j, "plot %s: at most %d signals in one picture", j->kind, PLOT_OVERLAYS_MAX);
@@ -260,6 +261,7 @@ int plot_spectral_kind(plot_job *j, spectral_kind k, const char *what, const cha
         mps[n] = &m[n];
         n++;
     }
+    free(list);
     if (rc == GS_OK && n == 0)
         rc = plot_fail(j, "plot %s: signals= names none", j->kind);
     for (int i = 1; rc == GS_OK && i < n; i++)

@@ -7,37 +7,49 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* "0,50,100um": a bare item takes the unit of the last item that has one. */
+/* "0,50,100um": a bare item takes the unit of the last item that has one.
+ * Read whole (a fixed 511-byte copy cut 0000...050um into 0 um). */
 static int parse_ecc_list(gs_ctx *ctx, const char *cmd, const char *text, double *out, int *n)
 {
-    char buf[512];
-    str_copy(buf, text, sizeof buf);
+    char *buf = strdup(text);
+    if (!buf)
+        return cmd_fail(ctx, "%s: out of memory", cmd);
     char *items[MAX_ECC + 1];
-    int k = 0;
-    for (char *save, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    int k = 0, rc = GS_OK;
+    for (char *save, *tok = strtok_r(buf, ",", &save); tok && rc == GS_OK; tok = strtok_r(NULL, ",", &save)) {
         if (k == MAX_ECC)
-            return cmd_fail(ctx, "%s: ecc= takes at most %d values", cmd, MAX_ECC);
-        items[k++] = tok;
+            rc = cmd_fail(ctx, "%s: ecc= takes at most %d values", cmd, MAX_ECC);
+        else
+            items[k++] = tok;
     }
-    if (k == 0)
-        return cmd_fail(ctx, "%s: ecc= needs a list such as 0,50,100um", cmd);
+    if (rc == GS_OK && k == 0)
+        rc = cmd_fail(ctx, "%s: ecc= needs a list such as 0,50,100um", cmd);
     const char *unit = "";
-    for (int i = k - 1; i >= 0; i--) {
+    for (int i = k - 1; rc == GS_OK && i >= 0; i--) {
         double x;
         const char *u;
         if (number_split(items[i], &x, &u) == GS_OK && *u)
             unit = u;
-        char item[128];
-        if (number_split(items[i], &x, &u) == GS_OK && !*u)
-            snprintf(item, sizeof item, "%s%s", items[i], unit);
-        else
-            str_copy(item, items[i], sizeof item);
+        int bare = number_split(items[i], &x, &u) == GS_OK && !*u;
+        char *item = malloc(strlen(items[i]) + strlen(unit) + 1);
+        if (!item) {
+            rc = cmd_fail(ctx, "%s: out of memory", cmd);
+            break;
+        }
+        strcpy(item, items[i]);
+        if (bare)
+            strcat(item, unit);
         param_value v;
         gs_err e;
         if (param_parse(P_ECC, item, &v, &e) != GS_OK)
-            return cmd_fail(ctx, "%s: %s", cmd, e.msg);
-        out[i] = v.num;
+            rc = cmd_fail(ctx, "%s: %s", cmd, e.msg);
+        else
+            out[i] = v.num;
+        free(item);
     }
+    free(buf);
+    if (rc != GS_OK)
+        return GS_ERR;
     *n = k;
     return GS_OK;
 }

@@ -22,6 +22,8 @@ typedef struct plot_request {
 /* A text placed on the picture, kept so that GEARSCOPE_PLOT_LAYOUT can
  * report it beside gnuplot's own geometry (docs/rendering.md, "Layout"). */
 #define PLOT_MAX_LABELS 96
+/* the name of an overlay picture: its sets, "a+b+...", each a set name */
+#define PLOT_NAME_BASE_MAX (8 * SIGSET_NAME_MAX)
 typedef struct plot_label {
     char text[128];
     double x, y;                /* its anchor: data (first) or screen 0..1 */
@@ -38,7 +40,7 @@ typedef struct plot_job {
     const plot_request *rq;
     const view_meta *m;         /* the view plotted, or NULL */
     const gs_sigset *set;       /* the one set the picture shows (names the file), or NULL */
-    char name_base[96];         /* else what names the file (overlays: "a+b"), or "" */
+    char name_base[PLOT_NAME_BASE_MAX]; /* else what names the file (overlays: "a+b"), or "" */
     quantity_kind range;        /* what from= and to= are in (Q_NONE: not taken) */
     int opened;                 /* plot_open started gnuplot: plot_end finishes */
     char path[PATH_MAX];        /* the target */
@@ -86,6 +88,7 @@ int plot_spectrum_like(plot_job *j, const view_meta *m, const spectrum *sp, cons
 
 /* Several spectra of one kind in one picture, with a key (overlays). */
 #define PLOT_OVERLAYS_MAX 8
+_Static_assert(PLOT_NAME_BASE_MAX >= PLOT_OVERLAYS_MAX * SIGSET_NAME_MAX, "an overlay picture names all its sets");
 int plot_spectra(plot_job *j, int n, const view_meta *const *m, const spectrum *const *sp, const char *what,
                  const char *xname, const char *xunit, int peaks_kind);
 /* A spectrum-like view kind, or its overlays of plot's signals=A,B. */

@@ -91,13 +91,20 @@ static void meta_of(const gs_session *s, view_meta *m, const signal_view *sv, co
     view_speed_over(sv, sp, m);
 }
 
-/* A derived signal's name: as=, or the signal's with a suffix. */
-static void derived_name(char *out, size_t n, const opt_text *as, const char *base, const char *suffix)
+/* A derived signal's name: as= (refused when it is not a name: one too
+ * long is never cut into another), or the signal's with a suffix (the
+ * base shortened to make room for it; the name made is said). */
+static int derived_name(const char *cmd, char *out, size_t n, const opt_text *as, const char *base,
+                        const char *suffix, gs_err *e)
 {
-    if (as->given)
+    if (as->given) {
+        if (strlen(as->v) >= n)     /* as the set refuses any other bad name */
+            return gs_fail(e, "%s: '%s' is not a signal name: a letter, then letters, digits or _, at most %d",
+                           cmd, as->v, (int)n - 1);
         str_copy(out, as->v, n);
-    else
+    } else
         snprintf(out, n, "%.*s%s", (int)(n - strlen(suffix) - 1), base, suffix);
+    return GS_OK;
 }
 
 /* ---- filter -------------------------------------------------------------------- */
@@ -144,7 +151,10 @@ int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *
     }
     static const char *const suffix[] = {[FILTER_LOW] = "_lp", [FILTER_HIGH] = "_hp", [FILTER_BAND] = "_bp"};
     char name[SIGSET_NAME_MAX], source[160], bandtext[64];
-    derived_name(name, sizeof name, &rq->as, sv.name, suffix[kind]);
+    if (derived_name(cmd, name, sizeof name, &rq->as, sv.name, suffix[kind], e) != GS_OK) {
+        free(y);
+        return GS_ERR;
+    }
     if (kind == FILTER_BAND)
         snprintf(bandtext, sizeof bandtext, "band=%.6g:%.6g", band[0], band[1]);
     else
@@ -432,7 +442,11 @@ int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate
         str_copy(r->iso_note, de.msg, sizeof r->iso_note);
     char name[SIGSET_NAME_MAX], source[160];
     const char *unit = times == 1 ? "mm/s" : "um";
-    derived_name(name, sizeof name, &rq->as, sv.name, times == 1 ? "_vel" : "_disp");
+    if (derived_name("integrate", name, sizeof name, &rq->as, sv.name, times == 1 ? "_vel" : "_disp", e) !=
+        GS_OK) {
+        free(y);
+        return GS_ERR;
+    }
     snprintf(source, sizeof source, "integrate of %.40s to=%s band=%.6g:%.6g (frequency domain)", sv.name,
              times == 1 ? "velocity" : "displacement", band[0], band[1]);
     const char *set = sv.set ? sv.set->name : NULL;
