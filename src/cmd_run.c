@@ -210,21 +210,27 @@ int campbell_get(gs_ctx *ctx, const char *cmd, const char *rpm_range, campbell_t
     double range[2];
     if (rpm_range) {
         /* LO:HI with the unit on either or both ("0:3000rpm", "0rpm:50Hz") */
-        char a[64], b[64];
         const char *colon = strchr(rpm_range, ':');
         const char *unit = rpm_range + strlen(rpm_range);
         while (unit > rpm_range && (isalpha((unsigned char)unit[-1]) || unit[-1] == '/'))
             unit--;
         gs_err e;
-        int ok = colon && colon - rpm_range < 60 && strlen(colon + 1) < 60;
+        int ok = colon != NULL;
         if (ok) {
-            snprintf(a, sizeof a, "%.*s", (int)(colon - rpm_range), rpm_range);
-            snprintf(b, sizeof b, "%s", colon + 1);
+            /* each end whole, with HI's unit given to a bare LO (ends of a
+             * fixed 63 bytes were refused as if they were no numbers) */
+            size_t la = (size_t)(colon - rpm_range);
+            char *a = malloc(la + strlen(unit) + 1);
+            if (!a)
+                return cmd_fail(ctx, "%s: out of memory", cmd);
+            memcpy(a, rpm_range, la);
+            a[la] = '\0';
             if (!strpbrk(a, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ") && *unit)
-                strncat(a, unit, sizeof a - strlen(a) - 1);
+                strcat(a, unit);
             ok = quantity_parse(a, Q_SPEED, "rpm", "rpm", &range[0], &e) == GS_OK &&
-                 quantity_parse(b, Q_SPEED, "rpm", "rpm", &range[1], &e) == GS_OK && range[0] >= 0 &&
+                 quantity_parse(colon + 1, Q_SPEED, "rpm", "rpm", &range[1], &e) == GS_OK && range[0] >= 0 &&
                  range[1] > range[0];
+            free(a);
         }
         if (!ok)
             return cmd_fail(ctx, "%s: rpm= takes LO:HI with 0 <= LO < HI, such as 0:3000rpm, got '%s'", cmd,

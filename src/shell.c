@@ -134,11 +134,18 @@ static char **complete(const char *text, int start, int end)
     char *head = strndup(rl_line_buffer + seg, (size_t)(start - seg));
     if (!head)
         return NULL;
-    char *words[64];
+    /* every word (at most one a two bytes): a set line's last parameter
+     * may be its 300th word */
+    char **words = malloc((strlen(head) / 2 + 2) * sizeof *words);
+    if (!words) {
+        free(head);
+        return NULL;
+    }
     int nw = 0;
-    for (char *tok = strtok(head, " \t"); tok && nw < 64; tok = strtok(NULL, " \t"))
+    for (char *tok = strtok(head, " \t"); tok; tok = strtok(NULL, " \t"))
         words[nw++] = tok;
     char **matches = complete_words(text, start, seg, words, nw);
+    free(words);
     free(head);
     return matches;
 }
