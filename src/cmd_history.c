@@ -12,14 +12,23 @@
 int history_file(char *buf, size_t n)
 {
     const char *env = getenv("GEARSCOPE_HISTORY");
+    /* a path that does not fit is no history file, never a cut one (that
+     * would name another file) */
+    buf[0] = '\0';
     if (env) {
+        if (strlen(env) >= n)
+            return 0;
         str_copy(buf, env, n);
         return buf[0] != '\0';
     }
     const char *home = getenv("HOME");
     if (!home || !*home)
         return 0;
-    snprintf(buf, n, "%s/.gearscope_history", home);
+    int len = snprintf(buf, n, "%s/.gearscope_history", home);
+    if (len < 0 || (size_t)len >= n) {
+        buf[0] = '\0';
+        return 0;
+    }
     return 1;
 }
 
@@ -38,8 +47,8 @@ static int do_history(gs_ctx *ctx, int argc, lex_word *argv)
     }
     char path[4096];
     if (!history_file(path, sizeof path))
-        return cmd_fail(ctx, "history: there is no history file (GEARSCOPE_HISTORY is empty, or HOME "
-                        "is not set)");
+        return cmd_fail(ctx, "history: there is no history file (GEARSCOPE_HISTORY is empty, HOME is "
+                        "not set, or the path is longer than %zu bytes)", sizeof path - 1);
     FILE *f = fopen(path, "r");
     if (!f) {
         if (errno == ENOENT)
