@@ -72,19 +72,25 @@ int params_apply_words(gs_params *p, int argc, char *const *words, gs_err *e)
         if (id < 0)
             return unknown_param(name, e);
         /* "set ecc 50 um": a unit as its own word joins its number */
-        char joined[256];
+        char *joined = NULL;    /* whole: a fixed 255 bytes cut 000...050 um into 0 um */
         double x, f;
         const char *unit;
         const param_def *d = param_def_of(id);
         if (!eq && i < argc && d->kind != Q_NONE &&
             number_split(value, &x, &unit) == GS_OK && *unit == '\0' &&
             unit_factor(d->kind, words[i], &f) == GS_OK) {
-            snprintf(joined, sizeof joined, "%s%s", value, words[i]);
+            joined = malloc(strlen(value) + strlen(words[i]) + 1);
+            if (!joined)
+                return gs_fail(e, "out of memory");
+            strcpy(joined, value);
+            strcat(joined, words[i]);
             value = joined;
             i++;
         }
         param_value v;
-        if (param_parse(id, value, &v, e) != GS_OK)
+        int rc = param_parse(id, value, &v, e);
+        free(joined);
+        if (rc != GS_OK)
             return GS_ERR;
         p->v[id] = v;
     }
@@ -425,7 +431,11 @@ int session_load(const char *path, gs_params *out, gs_err *e)
                 break;
             }
             char *words[256];
-            int n = cmd->argc - 1 < 256 ? cmd->argc - 1 : 256;
+            int n = cmd->argc - 1;
+            if (n > 256) {      /* as set at the prompt: refused, never the first 256 of them */
+                rc = gs_fail(e, "%s:%d: a set line takes at most 256 words, got %d", path, lineno, n);
+                break;
+            }
             for (int k = 0; k < n; k++)
                 words[k] = cmd->argv[k + 1].text;
             if (params_apply_words(&p, n, words, &le) != GS_OK)
