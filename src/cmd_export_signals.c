@@ -68,15 +68,25 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     static char refs[EXPORT_MAX][2 * SIGSET_NAME_MAX + 2];
     size_t nref = 0;
     if (rq.signals.given) {
-        char buf[2048];
-        str_copy(buf, rq.signals.v, sizeof buf);
+        /* whole: 88 SET.NAME references do not fit a fixed list; a
+         * reference too long to be one is refused, never cut into another */
+        char *buf = strdup(rq.signals.v);
+        if (!buf)
+            return cmd_fail(ctx, "export signals: out of memory");
         for (char *save, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
             const char *dot = strchr(tok, '.');
             if (!strcmp(dot ? dot + 1 : tok, "t"))
                 continue;   /* the time axis is written with the signals */
+            if (strlen(tok) >= sizeof refs[0]) {
+                int rc = cmd_fail(ctx, "export signals: '%s' is not a signal (NAME or SET.NAME, each at most %d)",
+                                  tok, SIGSET_NAME_MAX - 1);
+                free(buf);
+                return rc;
+            }
             if (nref < EXPORT_MAX)
                 str_copy(refs[nref++], tok, sizeof refs[0]);
         }
+        free(buf);
         if (nref == 0)
             return cmd_fail(ctx, "export signals: signals= names none besides t (for example signals=ay1,dte1)");
     } else {
@@ -110,12 +120,15 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
                 col[i].name = unique[i];
                 break;
             }
-    char command[1024];
-    csv_command_line(command, sizeof command, cmd, argc, argv);
+    char *command = csv_command_text(cmd, argc, argv);     /* whole, however long */
+    if (!command)
+        return cmd_fail(ctx, "%s: out of memory", cmd);
     const gs_params *runp = session_params_of_set(s, first);
     csv_doc d;
-    if (csv_begin(&d, s, runp ? runp : &s->params, command, run_params_shown,
-                  runp ? (int)(sizeof run_params_shown / sizeof run_params_shown[0]) : 0, &e) != GS_OK)
+    int rc = csv_begin(&d, s, runp ? runp : &s->params, command, run_params_shown,
+                       runp ? (int)(sizeof run_params_shown / sizeof run_params_shown[0]) : 0, &e);
+    free(command);
+    if (rc != GS_OK)
         return cmd_fail_err(ctx, &e);
     if (!first->from_run)
         fprintf(d.f, "# set: %s, %s from %s\n", first->name, first->format, first->origin);
@@ -129,7 +142,7 @@ int export_signals(gs_ctx *ctx, int argc, lex_word *argv)
     d.f = NULL;
     export_spec spec = {fmt, rq.file.v, params_int(&s->params, P_OVERWRITE), col, nref, d.text};
     double fullscale = 1;
-    int rc = export_write(&spec, &fullscale, &e);
+    rc = export_write(&spec, &fullscale, &e);
     csv_discard(&d);
     if (rc != GS_OK)
         return cmd_fail(ctx, "export signals: %s", e.msg);

@@ -9,6 +9,7 @@
 #include "session_ops.h"
 #include "view_ops.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,8 +41,9 @@ static int band_edge(const char *text, int per_sample, double *hz)
 {
     if (per_sample) {
         char *end;
-        *hz = strtod(text, &end);
-        return *text && !*end && isfinite(*hz) ? GS_OK : GS_ERR;
+        errno = 0;
+        *hz = strtod(text, &end);     /* ERANGE: 1e-400 is not a frequency of 0 */
+        return *text && !*end && !errno && isfinite(*hz) ? GS_OK : GS_ERR;
     }
     gs_err pe;
     return quantity_parse(text, Q_FREQ, "Hz", "band", hz, &pe);
@@ -49,12 +51,16 @@ static int band_edge(const char *text, int per_sample, double *hz)
 
 int view_band_parse(const char *cmd, const char *text, int per_sample, double band[2], gs_err *e)
 {
-    char buf[128];
-    str_copy(buf, text, sizeof buf);
+    char *buf = strdup(text);  /* whole: a cut band would read as other numbers */
+    if (!buf)
+        return gs_fail(e, "%s: out of memory", cmd);
     char *colon = strchr(buf, ':');
     if (colon)
         *colon = '\0';
-    if (!colon || band_edge(buf, per_sample, &band[0]) != GS_OK || band_edge(colon + 1, per_sample, &band[1]) != GS_OK)
+    int bad = !colon || band_edge(buf, per_sample, &band[0]) != GS_OK ||
+              band_edge(colon + 1, per_sample, &band[1]) != GS_OK;
+    free(buf);
+    if (bad)
         return per_sample ? gs_fail(e, "%s: band must be LO:HI in cycles/sample (0.1:0.2; no sampling rate), got "
                                     "'%s'", cmd, text)
                           : gs_fail(e, "%s: band must be LO:HI in Hz (2000:4000 or 2kHz:4kHz), got '%s'", cmd, text);
@@ -85,13 +91,20 @@ static void meta_of(const gs_session *s, view_meta *m, const signal_view *sv, co
     view_speed_over(sv, sp, m);
 }
 
-/* A derived signal's name: as=, or the signal's with a suffix. */
-static void derived_name(char *out, size_t n, const opt_text *as, const char *base, const char *suffix)
+/* A derived signal's name: as= (refused when it is not a name: one too
+ * long is never cut into another), or the signal's with a suffix (the
+ * base shortened to make room for it; the name made is said). */
+static int derived_name(const char *cmd, char *out, size_t n, const opt_text *as, const char *base,
+                        const char *suffix, gs_err *e)
 {
-    if (as->given)
+    if (as->given) {
+        if (strlen(as->v) >= n)     /* as the set refuses any other bad name */
+            return gs_fail(e, "%s: '%s' is not a signal name: a letter, then letters, digits or _, at most %d",
+                           cmd, as->v, (int)n - 1);
         str_copy(out, as->v, n);
-    else
+    } else
         snprintf(out, n, "%.*s%s", (int)(n - strlen(suffix) - 1), base, suffix);
+    return GS_OK;
 }
 
 /* ---- filter -------------------------------------------------------------------- */
@@ -138,7 +151,10 @@ int view_filter_compute(gs_session *s, const filter_request *rq, filter_result *
     }
     static const char *const suffix[] = {[FILTER_LOW] = "_lp", [FILTER_HIGH] = "_hp", [FILTER_BAND] = "_bp"};
     char name[SIGSET_NAME_MAX], source[160], bandtext[64];
-    derived_name(name, sizeof name, &rq->as, sv.name, suffix[kind]);
+    if (derived_name(cmd, name, sizeof name, &rq->as, sv.name, suffix[kind], e) != GS_OK) {
+        free(y);
+        return GS_ERR;
+    }
     if (kind == FILTER_BAND)
         snprintf(bandtext, sizeof bandtext, "band=%.6g:%.6g", band[0], band[1]);
     else
@@ -426,7 +442,11 @@ int view_integrate_compute(gs_session *s, const integrate_request *rq, integrate
         str_copy(r->iso_note, de.msg, sizeof r->iso_note);
     char name[SIGSET_NAME_MAX], source[160];
     const char *unit = times == 1 ? "mm/s" : "um";
-    derived_name(name, sizeof name, &rq->as, sv.name, times == 1 ? "_vel" : "_disp");
+    if (derived_name("integrate", name, sizeof name, &rq->as, sv.name, times == 1 ? "_vel" : "_disp", e) !=
+        GS_OK) {
+        free(y);
+        return GS_ERR;
+    }
     snprintf(source, sizeof source, "integrate of %.40s to=%s band=%.6g:%.6g (frequency domain)", sv.name,
              times == 1 ? "velocity" : "displacement", band[0], band[1]);
     const char *set = sv.set ? sv.set->name : NULL;
