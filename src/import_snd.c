@@ -34,25 +34,69 @@ static const char *format_name(int format)
     }
 }
 
+static uint32_t le32(const unsigned char *b)
+{
+    return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+}
+
+/* a chunk's FOURCC: four printable ASCII characters (space-padded) */
+static int fourcc(const unsigned char *b)
+{
+    for (int i = 0; i < 4; i++)
+        if (b[i] < 0x20 || b[i] > 0x7e)
+            return 0;
+    return 1;
+}
+
+/* The chunks of [p, end) (each an id, a size and that many bytes, padded to
+ * even), their sizes within it; a LIST's own chunks within the LIST. */
+static int riff_chunks(FILE *f, const char *path, long long p, long long end, int depth, gs_err *e)
+{
+    unsigned char c[12];
+    while (p + 8 <= end) {
+        if (fseeko(f, (off_t)p, SEEK_SET) != 0 || fread(c, 1, 8, f) != 8)
+            return gs_fail(e, "'%s' is damaged: its chunk at byte %lld cannot be read", path, p);
+        if (!fourcc(c))
+            return gs_fail(e, "'%s' is damaged: the chunk at byte %lld has no name (four printable characters)",
+                           path, p);
+        long long size = le32(c + 4), body = p + 8;
+        if (body + size > end)
+            return gs_fail(e, "'%s' is damaged: its '%.4s' chunk at byte %lld claims %lld bytes, %lld are left", path,
+                           (const char *)c, p, size, end - body);
+        if (!memcmp(c, "LIST", 4) && depth == 0) {
+            if (size < 4 || fread(c + 8, 1, 4, f) != 4 || !fourcc(c + 8))
+                return gs_fail(e, "'%s' is damaged: the LIST chunk at byte %lld has no type (four printable "
+                               "characters)", path, p);
+            if (riff_chunks(f, path, body + 4, body + size, 1, e) != GS_OK)
+                return GS_ERR;
+        }
+        p = body + size + (size & 1);
+    }
+    return GS_OK;
+}
+
 /* A RIFF file says how long it is; libsndfile reads what is there of a
- * shorter one, so a cut file is caught here. */
-static int riff_truncated(const char *path, long long *said, long long *is)
+ * shorter one, so a cut file is caught here.  Its chunks are walked too:
+ * libsndfile 1.2.0 spun for minutes in a 556-byte file whose LIST held a
+ * chunk without a name and of 4 GB (found by the fuzzer). */
+static int riff_check(const char *path, gs_err *e)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return 0;
+        return GS_OK;       /* libsndfile says why */
     unsigned char h[12];
-    int cut = 0;
+    int rc = GS_OK;
     struct stat st;
     if (fread(h, 1, 12, f) == 12 && !memcmp(h, "RIFF", 4) && !memcmp(h + 8, "WAVE", 4) &&
         fstat(fileno(f), &st) == 0) {
-        uint32_t size = (uint32_t)h[4] | (uint32_t)h[5] << 8 | (uint32_t)h[6] << 16 | (uint32_t)h[7] << 24;
-        *said = (long long)size + 8;
-        *is = (long long)st.st_size;
-        cut = *said > *is;
+        long long said = (long long)le32(h + 4) + 8, is = (long long)st.st_size;
+        if (said > is)
+            rc = gs_fail(e, "'%s' is truncated: its RIFF header says %lld bytes, the file has %lld", path, said, is);
+        else
+            rc = riff_chunks(f, path, 12, said, 0, e);
     }
     fclose(f);
-    return cut;
+    return rc;
 }
 
 /* "key = value" inside a "; " separated comment: the value up to ';',
@@ -88,10 +132,8 @@ static void list_item(const char *list, size_t i, char *out, size_t size)
 
 int import_read_snd(const char *path, gs_sigset *set, import_info *info, gs_err *e)
 {
-    long long said, is;
-    if (riff_truncated(path, &said, &is))
-        return gs_fail(e, "'%s' is truncated: its RIFF header says %lld bytes, the file has %lld", path, said,
-                       is);
+    if (riff_check(path, e) != GS_OK)
+        return GS_ERR;
     SF_INFO si;
     memset(&si, 0, sizeof si);
     SNDFILE *f = sf_open(path, SFM_READ, &si);
