@@ -50,7 +50,15 @@ static int fourcc(const unsigned char *b)
 
 /* The chunks of [p, end) (each an id, a size and that many bytes, padded to
  * even), their sizes within it; a LIST's own chunks within the LIST. */
-static int riff_chunks(FILE *f, const char *path, long long p, long long end, int depth, gs_err *e)
+static uint64_t le64(const unsigned char *b)
+{
+    return (uint64_t)le32(b) | (uint64_t)le32(b + 4) << 32;
+}
+
+/* data_size: an RF64 file's 64-bit data size (its ds64 chunk), for a data
+ * chunk whose 32-bit size is 0xffffffff; -1 in a RIFF file */
+static int riff_chunks(FILE *f, const char *path, long long p, long long end, int depth, long long data_size,
+                       gs_err *e)
 {
     unsigned char c[12];
     while (p + 8 <= end) {
@@ -60,6 +68,8 @@ static int riff_chunks(FILE *f, const char *path, long long p, long long end, in
             return gs_fail(e, "'%s' is damaged: the chunk at byte %lld has no name (four printable characters)",
                            path, p);
         long long size = le32(c + 4), body = p + 8;
+        if (size == 0xffffffffLL && data_size >= 0 && !memcmp(c, "data", 4))
+            size = data_size;
         if (body + size > end)
             return gs_fail(e, "'%s' is damaged: its '%.4s' chunk at byte %lld claims %lld bytes, %lld are left", path,
                            (const char *)c, p, size, end - body);
@@ -67,7 +77,7 @@ static int riff_chunks(FILE *f, const char *path, long long p, long long end, in
             if (size < 4 || fread(c + 8, 1, 4, f) != 4 || !fourcc(c + 8))
                 return gs_fail(e, "'%s' is damaged: the LIST chunk at byte %lld has no type (four printable "
                                "characters)", path, p);
-            if (riff_chunks(f, path, body + 4, body + size, 1, e) != GS_OK)
+            if (riff_chunks(f, path, body + 4, body + size, 1, -1, e) != GS_OK)
                 return GS_ERR;
         }
         p = body + size + (size & 1);
@@ -75,8 +85,8 @@ static int riff_chunks(FILE *f, const char *path, long long p, long long end, in
     return GS_OK;
 }
 
-/* A RIFF file says how long it is; libsndfile reads what is there of a
- * shorter one, so a cut file is caught here.  Its chunks are walked too:
+/* A RIFF (or RF64) file says how long it is; libsndfile reads what is
+ * there of a shorter one, so a cut file is caught here.  Its chunks are walked too:
  * libsndfile 1.2.0 spun for minutes in a 556-byte file whose LIST held a
  * chunk without a name and of 4 GB (found by the fuzzer). */
 static int riff_check(const char *path, gs_err *e)
@@ -87,13 +97,28 @@ static int riff_check(const char *path, gs_err *e)
     unsigned char h[12];
     int rc = GS_OK;
     struct stat st;
-    if (fread(h, 1, 12, f) == 12 && !memcmp(h, "RIFF", 4) && !memcmp(h + 8, "WAVE", 4) &&
-        fstat(fileno(f), &st) == 0) {
+    int got = fread(h, 1, 12, f) == 12 && !memcmp(h + 8, "WAVE", 4) && fstat(fileno(f), &st) == 0;
+    if (got && !memcmp(h, "RIFF", 4)) {
         long long said = (long long)le32(h + 4) + 8, is = (long long)st.st_size;
         if (said > is)
             rc = gs_fail(e, "'%s' is truncated: its RIFF header says %lld bytes, the file has %lld", path, said, is);
         else
-            rc = riff_chunks(f, path, 12, said, 0, e);
+            rc = riff_chunks(f, path, 12, said, 0, -1, e);
+    } else if (got && !memcmp(h, "RF64", 4)) {
+        /* RF64 (EBU Tech 3306): the sizes over 4 GB in a ds64 chunk that
+         * comes first: RIFF size, data size, sample count (8 bytes each) */
+        unsigned char ds[8 + 24];
+        long long is = (long long)st.st_size;
+        if (fread(ds, 1, sizeof ds, f) != sizeof ds || memcmp(ds, "ds64", 4) || le32(ds + 4) < 24)
+            rc = gs_fail(e, "'%s' is damaged: an RF64 file starts with its ds64 chunk, this one does not", path);
+        else if (le64(ds + 8) > (uint64_t)is || (long long)le64(ds + 8) + 8 > is)
+            rc = gs_fail(e, "'%s' is truncated: its ds64 chunk says %llu bytes, the file has %lld", path,
+                         (unsigned long long)le64(ds + 8) + 8, is);
+        else if (le64(ds + 16) > (uint64_t)is)
+            rc = gs_fail(e, "'%s' is damaged: its ds64 chunk gives %llu bytes of data, the file has %lld", path,
+                         (unsigned long long)le64(ds + 16), is);
+        else
+            rc = riff_chunks(f, path, 12, (long long)le64(ds + 8) + 8, 0, (long long)le64(ds + 16), e);
     }
     fclose(f);
     return rc;
