@@ -13,7 +13,7 @@
 #define PI 3.14159265358979323846
 #define MAX_STEPS_PER_SAMPLE 10000
 
-static const char *const names[] = {"auto", "rkf45", "rk8pd", "msbdf", "rk4imp", "bsimp"};
+static const char *const names[] = {"auto", "rkf45", "rk8pd", "msbdf", "rk4imp", "bsimp", "radau"};
 
 const char *solver_name(solver_kind k)
 {
@@ -56,6 +56,7 @@ static const stepper_type *stepper_for(solver_kind k)
     case SOLVER_MSBDF: return &stepper_gsl_msbdf;
     case SOLVER_RK4IMP: return &stepper_gsl_rk4imp;
     case SOLVER_BSIMP: return &stepper_gsl_bsimp;
+    case SOLVER_RADAU: return &stepper_radau;
     default: return NULL;
     }
 }
@@ -100,6 +101,8 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
     int rc = GS_OK;
     run_sampler smp;
     sampler_init(&smp, m, out, c->fs, first, total, y);
+    if (kind == SOLVER_RADAU)
+        sampler_fixed_step(&smp, st->h);     /* its grid's step */
     /* the state, its derivative and the model's evaluation at the start of
      * the present step */
     double y0[STATE_MAX], f0[STATE_MAX], f1[STATE_MAX];
@@ -122,7 +125,22 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
         if (status == GSL_SUCCESS && t > t_before) {
             gearbox_evaluate(m, t, y, &o);
             run_derivative(m, y, &o, f1);
-            if (sampler_step(&smp, t_before, y0, f0, t, y, f1))
+            /* the filters' input slopes from the method's polynomial where
+             * it has one: the model's acceleration at a step's end
+             * multiplies the velocity's error by c_y / M = 2e7 1/s */
+            const double *fa0 = f0, *fa1 = f1;
+            double g0[STATE_MAX], g1[STATE_MAX], du0[3], du1[3];
+            if (type->slopes && type->slopes(st, du0, du1)) {
+                memcpy(g0, f0, dim * sizeof *f0);
+                memcpy(g1, f1, dim * sizeof *f1);
+                for (int i = 0; i < 3; i++) {
+                    g0[DOF + Y1 + i] = du0[i];
+                    g1[DOF + Y1 + i] = du1[i];
+                }
+                fa0 = g0;
+                fa1 = g1;
+            }
+            if (sampler_step(&smp, t_before, y0, fa0, t, y, fa1))
                 steps_at_sample = r->steps;
             memcpy(f0, f1, dim * sizeof *f1);
         }

@@ -15,7 +15,7 @@
 #include "signals.h"
 
 typedef enum solver_kind {
-    SOLVER_AUTO, SOLVER_RKF45, SOLVER_RK8PD, SOLVER_MSBDF, SOLVER_RK4IMP, SOLVER_BSIMP
+    SOLVER_AUTO, SOLVER_RKF45, SOLVER_RK8PD, SOLVER_MSBDF, SOLVER_RK4IMP, SOLVER_BSIMP, SOLVER_RADAU
 } solver_kind;
 
 typedef struct run_config {
@@ -23,6 +23,10 @@ typedef struct run_config {
     double rtol, atol;
     double duration, fs, settle;
     double maxmem;                        /* bytes the signals may take */
+    /* radau only: its steps per output sample (1, 2 or 4; 0: 2) and
+     * Newton's tolerance, m on the line of action (0: 1e-14) */
+    int steps_per_sample;
+    double newton_tol;
     volatile sig_atomic_t *interrupt;     /* may be NULL */
     /* Called about every progress_every s of wall time (0: 0.2 s) with the
      * simulated time and the signals so far: so_far->n samples are written

@@ -141,7 +141,7 @@ static int gsl_advance(stepper *b, double *tp, double t_end, double *y, const do
 }
 
 #define GSL_STEPPER(var, label) \
-    const stepper_type var = {label, gsl_alloc, gsl_advance, gsl_free};
+    const stepper_type var = {label, gsl_alloc, gsl_advance, gsl_free, NULL};
 GSL_STEPPER(stepper_gsl_rkf45, "rkf45")
 GSL_STEPPER(stepper_gsl_rk8pd, "rk8pd")
 GSL_STEPPER(stepper_gsl_msbdf, "msbdf")

@@ -32,6 +32,10 @@ typedef struct stepper_type {
     int (*advance)(stepper *s, double *t, double t_end, double *y, const double *f, const gearbox_eval *o,
                    run_report *r);
     void (*free)(stepper *s);
+    /* Optional (NULL): the slopes of the lateral velocities at both ends of
+     * the last step, from the method's own polynomial; 0 when it has none
+     * for that step (the sampler then takes the model's accelerations). */
+    int (*slopes)(const stepper *s, double du0[3], double du1[3]);
 } stepper_type;
 
 struct stepper {
