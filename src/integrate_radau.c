@@ -98,6 +98,8 @@ static int lu_real(double a[DOF][DOF], int p[DOF])
                     a[i][j] -= f * a[k][j];
         }
     }
+    for (int k = 0; k < DOF; k++)
+        a[k][k] = 1 / a[k][k];
     return 0;
 }
 
@@ -114,7 +116,7 @@ static void solve_real(double a[DOF][DOF], const int p[DOF], double b[DOF])
         double s = b[k];
         for (int j = k + 1; j < DOF; j++)
             s -= a[k][j] * b[j];
-        b[k] = s / a[k][k];
+        b[k] = s * a[k][k];     /* the diagonal holds its inverse (lu_real) */
     }
 }
 
@@ -123,7 +125,7 @@ static int lu_cplx(cplx a[DOF][DOF], int p[DOF])
     for (int k = 0; k < DOF; k++) {
         int piv = k;
         for (int i = k + 1; i < DOF; i++)
-            if (cabs(a[i][k]) > cabs(a[piv][k]))
+            if (fabs(creal(a[i][k])) + fabs(cimag(a[i][k])) > fabs(creal(a[piv][k])) + fabs(cimag(a[piv][k])))
                 piv = i;
         p[k] = piv;
         if (a[piv][k] == 0)
@@ -142,6 +144,8 @@ static int lu_cplx(cplx a[DOF][DOF], int p[DOF])
                     a[i][j] -= f * a[k][j];
         }
     }
+    for (int k = 0; k < DOF; k++)
+        a[k][k] = 1 / a[k][k];
     return 0;
 }
 
@@ -158,7 +162,7 @@ static void solve_cplx(cplx a[DOF][DOF], const int p[DOF], cplx b[DOF])
         cplx s = b[k];
         for (int j = k + 1; j < DOF; j++)
             s -= a[k][j] * b[j];
-        b[k] = s / a[k][k];
+        b[k] = s * a[k][k];     /* the diagonal holds its inverse (lu_cplx) */
     }
 }
 
@@ -346,7 +350,7 @@ static int radau_step(radau *s, double t, const double *y, double h, double *yn,
         fresh = 1;
     }
     for (int attempt = 0; attempt < 2; attempt++) {
-        if (s->h_lu != h && factorise(s, h))
+        if (fabs(s->h_lu - h) > 1e-9 * h && factorise(s, h))   /* (the grid's steps differ in their last bits) */
             return GSL_ESING;
         double prev = 0, theta = 0;
         int converged = 0, last_key = 0;
@@ -442,20 +446,79 @@ static void dense(const radau *s, double tau, double *y)
         y[d] = l0 * s->P[0][d] + l1 * s->P[1][d] + l2 * s->P[2][d] + l3 * s->P[3][d];
 }
 
-/* Where in the last step (t, h) the discontinuities' key first leaves
- * key0: the last tau found still at key0 (bisection to ~1e-13 s). */
-static double locate(const radau *s, double t, double h, int key0)
+/* A continuous function that changes sign where the contact mode of one
+ * mesh goes from a to b (1 drive, 2 drive clamped, 0 apart, -1 back, -2
+ * back clamped); 0 when there is none (a pair entering, or two changes). */
+static int event_fn(const gearbox_model *m, int key0, int key1, const gearbox_eval *o, double *g)
 {
-    double lo = 0, hi = 1;
-    while ((hi - lo) * h > 1e-13) {
-        double mid = 0.5 * (lo + hi), ym[STATE_MAX];
+    const int a1 = key0 / 64 / 5 - 2, a2 = key0 / 64 % 5 - 2, b1 = key1 / 64 / 5 - 2, b2 = key1 / 64 % 5 - 2;
+    int a, b, mesh;
+    if (a1 != b1 && a2 == b2) {
+        a = a1, b = b1, mesh = 0;
+    } else if (a2 != b2 && a1 == b1) {
+        a = a2, b = b2, mesh = 1;
+    } else {
+        return 0;
+    }
+    const double k = mesh ? o->k2 : o->k1, c = mesh ? m->cm2 : m->cm1, bl = m->backlash;
+    const double d = mesh ? o->d2 : o->d1, dd = mesh ? o->dd2 : o->dd1;
+    if (a > 0 && b > 0)
+        *g = k * (d - bl) + c * dd;
+    else if (a < 0 && b < 0)
+        *g = k * (d + bl) + c * dd;
+    else if (a >= 0 && b >= 0)
+        *g = d - bl;
+    else if (a <= 0 && b <= 0)
+        *g = d + bl;
+    else
+        return 0;
+    return 1;
+}
+
+/* Where in the last step (t, h) the discontinuities' key first leaves
+ * key0 (key1 at the end): the last tau found still at key0, to ~1e-13 s.
+ * Regula falsi (Illinois) on the contact's own function where there is
+ * one, bisection on the key otherwise. */
+static double locate(const radau *s, double t, double h, int key0, int key1)
+{
+    const gearbox_model *m = s->m;
+    double lo = 0, hi = 1, glo = 0, ghi = 0, ym[STATE_MAX];
+    gearbox_eval o;
+    int falsi = 0, side = 0;
+    gearbox_evaluate(m, t, s->P[0], &o);
+    if (event_fn(m, key0, key1, &o, &glo)) {
+        gearbox_evaluate(m, t + h, s->P[3], &o);
+        falsi = event_fn(m, key0, key1, &o, &ghi) && glo * ghi < 0;
+    }
+    for (int it = 0; (hi - lo) * h > 1e-13 && it < 60; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (falsi && it < 12) {
+            mid = lo + (hi - lo) * glo / (glo - ghi);
+            /* keep clear of the ends, where falsi would crawl */
+            const double edge = 1e-3 * (hi - lo);
+            mid = fmin(fmax(mid, lo + edge), hi - edge);
+        }
         dense(s, mid, ym);
-        gearbox_eval o;
-        gearbox_evaluate(s->m, t + mid * h, ym, &o);
-        if (key_of(s->m, &o) == key0)
+        gearbox_evaluate(m, t + mid * h, ym, &o);
+        double g = 0;
+        const int still = key_of(m, &o) == key0;
+        if (falsi && !event_fn(m, key0, key1, &o, &g))
+            falsi = 0;
+        if (still) {
             lo = mid;
-        else
+            glo = g;
+            if (side == -1)
+                ghi *= 0.5;     /* Illinois */
+            side = -1;
+        } else {
             hi = mid;
+            ghi = g;
+            if (side == 1)
+                glo *= 0.5;
+            side = 1;
+        }
+        if (falsi && !(glo * ghi < 0))
+            falsi = 0;
     }
     return lo;
 }
@@ -531,7 +594,7 @@ static int radau_advance(stepper *b, double *tp, double t_end, double *y, const 
         if (key == key0)
             break;
         /* a contact change or an unpredicted jump inside: land on it */
-        double tau = locate(s, t, h, key0);
+        double tau = locate(s, t, h, key0, key);
         if (tau * h < 1e-11) {
             /* right at it: hop across it from here */
             for (size_t i = 0; i < n; i++)
