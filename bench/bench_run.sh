@@ -1,21 +1,39 @@
 #!/bin/sh
-# The dynamic model's benchmark: the default 10 s run at ecc 0 and 100 um,
-# and in the same run the Python twin (bench/twin_gearbox.py, scipy's
-# solve_ivp with Radau) over the span it can afford, per simulated second;
+# The dynamic model's benchmark: the default 10 s run at ecc 0 and 100 um
+# and a 4 s run-up 600 -> 2400 rpm, each with msbdf and radau side by side
+# (their real-time factors in the run: lines, and the ratio); in the same
+# run the Python twin (bench/twin_gearbox.py, scipy's solve_ivp with Radau)
+# over the span it can afford, per simulated second;
 # then the twin as an independent check of the C model's spectrum.
 cd "$(dirname "$0")/.." || exit 1
 py=/usr/bin/python3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for ecc in 0 100; do
-    line=$(./gearscope -c "set ecc ${ecc}um; run" | grep '^run:')
-    echo "gearscope, ecc $ecc um: $line"
-    wall=$(echo "$line" | sed 's/.* samples at [0-9.e+]* Hz, \([0-9.e+-]*\) s wall.*/\1/')
-    echo "$wall" > "$tmp/wall$ecc"
+# side by side in the same run (the machine is shared and noisy: the ratio
+# is what counts): msbdf at its default settings against radau, the solver
+# made for this model (issue 14: at least 4x at ecc 0, 3x at 100 um and on
+# the run-up)
+wall() { echo "$1" | sed 's/.* samples at [0-9.e+]* Hz, \([0-9.e+-]*\) s wall.*/\1/'; }
+ratio() { # name target msbdf-wall radau-wall
+    r=$(echo "$3 / $4" | bc -l)
+    ok=$(echo "$r >= $2" | bc -l)
+    printf '%s: radau %.2fx faster than msbdf (target %sx)%s\n' "$1" "$r" "$2" "$([ "$ok" -eq 1 ] && echo '' || echo ', BELOW TARGET')"
+}
+for case in "ecc0:set ecc 0um; run:4" "ecc100:set ecc 100um; run:3" \
+            "runup:set ecc 0um; run duration=4s runup=600:2400rpm:3"; do
+    name=${case%%:*}; rest=${case#*:}; cmd=${rest%:*}; target=${rest##*:}
+    m=$(./gearscope -c "$cmd solver=msbdf" | grep '^run:')
+    r=$(./gearscope -c "$cmd solver=radau" | grep '^run:')
+    echo "gearscope $name, msbdf: $m"
+    echo "gearscope $name, radau: $r"
+    ratio "$name" "$target" "$(wall "$m")" "$(wall "$r")"
+    wall "$r" > "$tmp/wall_$name"
 done
+cp "$tmp/wall_ecc0" "$tmp/wall0"
+cp "$tmp/wall_ecc100" "$tmp/wall100"
 span=0.2
 # ay1_raw amplifies velocity errors by c_y/M = 2e7 1/s: resolve them (docs/model.md)
-./gearscope -c "set atol 1e-16; run duration=${span}s; export signals file=$tmp/c.csv signals=ay1_raw,dte1" > /dev/null
+./gearscope -c "set atol 1e-16; run duration=${span}s solver=msbdf; export signals file=$tmp/c.csv signals=ay1_raw,dte1" > /dev/null
 t0=$(date +%s.%N)
 $py bench/twin_gearbox.py duration=${span}s momentum=zero --out "$tmp/py.csv" > "$tmp/py.log" || exit 1
 t1=$(date +%s.%N)

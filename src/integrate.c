@@ -39,8 +39,30 @@ solver_kind solver_choose(const gearbox_model *m, const run_config *c, char *why
     /* explicit Runge-Kutta steppers are stable up to about 3 / |lambda| */
     double h_stable = 3 / md.fastest;
     if (h_stable < 0.1 * h_need) {
-        snprintf(why, n, "stiff: the fastest eigenvalue, %.3g 1/s, limits an explicit step to %.2g s "
-                 "against the %.2g s the output needs", md.fastest, h_stable, h_need);
+        /* radau's fixed steps (two per sample) must resolve the output's
+         * fastest oscillatory mode and the mesh (tests/solver.exp holds it
+         * to a tight msbdf reference where they do) */
+        double h_radau = 1 / (2 * c->fs), f_osc = 0;
+        for (int k = 0; k < md.n_damped; k++)
+            if (md.f_damped[k] < c->fs / 2)
+                f_osc = fmax(f_osc, md.f_damped[k]);
+        double hw = h_radau * 2 * PI * f_osc;
+        const int mesh_ok = h_radau <= 1 / (20 * fm);
+        if (hw <= 0.5 && mesh_ok) {
+            snprintf(why, n, "stiff: the fastest eigenvalue, %.3g 1/s, limits an explicit step to %.2g s "
+                     "against the %.2g s the output needs; radau's fixed %.2g s steps resolve the "
+                     "%.0f Hz mode (h w = %.2f <= 0.5) and the mesh", md.fastest, h_stable, h_need,
+                     h_radau, f_osc, hw);
+            return SOLVER_RADAU;
+        }
+        if (!mesh_ok)
+            snprintf(why, n, "stiff: the fastest eigenvalue, %.3g 1/s, limits an explicit step to %.2g s "
+                     "against the %.2g s the output needs; radau's fixed %.2g s steps are longer than "
+                     "a twentieth of the %.0f Hz mesh period", md.fastest, h_stable, h_need, h_radau, fm);
+        else
+            snprintf(why, n, "stiff: the fastest eigenvalue, %.3g 1/s, limits an explicit step to %.2g s "
+                     "against the %.2g s the output needs; radau's fixed %.2g s steps would not resolve "
+                     "the %.0f Hz mode (h w = %.2f > 0.5)", md.fastest, h_stable, h_need, h_radau, f_osc, hw);
         return SOLVER_MSBDF;
     }
     snprintf(why, n, "not stiff: the fastest eigenvalue, %.3g 1/s, allows explicit steps of %.2g s",

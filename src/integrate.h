@@ -23,10 +23,6 @@ typedef struct run_config {
     double rtol, atol;
     double duration, fs, settle;
     double maxmem;                        /* bytes the signals may take */
-    /* radau only: its steps per output sample (1, 2 or 4; 0: 2) and
-     * Newton's tolerance, m on the line of action (0: 1e-14) */
-    int steps_per_sample;
-    double newton_tol;
     volatile sig_atomic_t *interrupt;     /* may be NULL */
     /* Called about every progress_every s of wall time (0: 0.2 s) with the
      * simulated time and the signals so far: so_far->n samples are written
@@ -35,11 +31,15 @@ typedef struct run_config {
     void (*progress)(void *arg, double t, double duration, const signal_set *so_far);
     void *progress_arg;
     double progress_every;
+    /* radau only: its steps per output sample (1, 2 or 4; 0: 2) and
+     * Newton's tolerance, m on the line of action (0: 1e-14) */
+    int steps_per_sample;
+    double newton_tol;
 } run_config;
 
 typedef struct run_report {
     char solver[16];
-    char why[200];          /* why auto chose it */
+    char why[320];          /* why auto chose it */
     long steps;
     long restarts;          /* at stiffness jumps */
     long hops;              /* Euler hops across other discontinuities (impacts) */

@@ -81,7 +81,7 @@ static int run_session(gs_session *s, double duration, double settle, signal_set
     if (model_of(s, &m) != GS_OK)
         return GS_ERR;
     run_config c = {SOLVER_AUTO, params_num(&s->params, P_RTOL), params_num(&s->params, P_ATOL),
-                    duration, params_num(&s->params, P_FS), settle, 1e9, NULL, NULL, NULL, 0};
+                    duration, params_num(&s->params, P_FS), settle, 1e9, NULL, NULL, NULL, 0, 0, 0};
     gs_err e;
     if (gearbox_run(&m, &c, sg, r, &e) != GS_OK) {
         printf("# run: %s\n", e.msg);

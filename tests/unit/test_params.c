@@ -62,7 +62,7 @@ void test_params(void)
     expect_refusal("z1", "5", "z1 must be between 12 and 400, got 5");
     expect_refusal("foundation", "maybe", "foundation takes on or off, got 'maybe'");
     expect_refusal("solver", "euler",
-                   "solver takes auto, rkf45, rk8pd, msbdf, rk4imp or bsimp, got 'euler'");
+                   "solver takes auto, rkf45, rk8pd, msbdf, rk4imp, bsimp or radau, got 'euler'");
     expect_refusal("runup", "300", "runup takes LO:HI such as 300:3000rpm, or off, got '300'");
     expect_refusal("runup", "300:300rpm",
                    "runup needs two different speeds (a constant speed is the speed parameter)");
