@@ -162,7 +162,7 @@ int gearbox_run(const gearbox_model *m, const run_config *c, signal_set *out, ru
                 fa0 = g0;
                 fa1 = g1;
             }
-            if (sampler_step(&smp, t_before, y0, fa0, t, y, fa1))
+            if (sampler_step(&smp, t_before, y0, fa0, t, y, fa1, &o))
                 steps_at_sample = r->steps;
             memcpy(f0, f1, dim * sizeof *f1);
         }

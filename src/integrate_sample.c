@@ -7,12 +7,16 @@
 
 #define PI 3.14159265358979323846
 
-static void record(run_sampler *s, double t, const double *y)
+/* o: the model's evaluation at (t, y) if the caller has it, or NULL */
+static void record(run_sampler *s, double t, const double *y, const gearbox_eval *known)
 {
     const gearbox_model *m = s->m;
     signal_set *out = s->out;
     gearbox_eval o;
-    gearbox_evaluate(m, t, y, &o);
+    if (known)
+        o = *known;
+    else
+        gearbox_evaluate(m, t, y, &o);
     size_t k = out->n++;
     out->v[S_T][k] = t;
     out->v[S_RPM1][k] = o.omega1 * 60 / (2 * PI);
@@ -48,7 +52,7 @@ void sampler_init(run_sampler *s, const gearbox_model *m, signal_set *out, doubl
     for (int i = 0; i < 3; i++)
         aa_filter_init(&s->aa[i], m->aa_order, m->aa_wc, y[DOF + Y1 + i]);
     if (first == 0)
-        record(s, 0, y);
+        record(s, 0, y, NULL);
 }
 
 /* The filter's states as one vector: x, xd of every section, then the
@@ -177,7 +181,7 @@ static void filters_fixed(run_sampler *s, double h, const double *y0, const doub
 }
 
 size_t sampler_step(run_sampler *s, double t0, const double *y0, const double *f0, double t1,
-                    const double *y1, const double *f1)
+                    const double *y1, const double *f1, const gearbox_eval *o1)
 {
     const double hs = t1 - t0;
     size_t passed = 0;
@@ -187,7 +191,7 @@ size_t sampler_step(run_sampler *s, double t0, const double *y0, const double *f
         filters_fixed(s, hs, y0, f0, y1, f1);
         if (s->next < s->total && s->next / s->fs <= t1) {
             if (s->next >= s->first)
-                record(s, t1, y1);
+                record(s, t1, y1, o1);
             s->next++;
             passed++;
         }
@@ -217,7 +221,7 @@ size_t sampler_step(run_sampler *s, double t0, const double *y0, const double *f
         }
         tf = ts;
         if (s->next >= s->first)
-            record(s, ts, ys);
+            record(s, ts, ys, NULL);
         s->next++;
         passed++;
     }

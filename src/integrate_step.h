@@ -71,10 +71,11 @@ void sampler_init(run_sampler *s, const gearbox_model *m, signal_set *out, doubl
  * every step of that length). */
 void sampler_fixed_step(run_sampler *s, double h);
 /* The samples in (t0, t1] (cubic Hermite in the state and its derivative
- * at the step's ends) and the filters through the step.  Returns how many
+ * at the step's ends) and the filters through the step; o1 is the model's
+ * evaluation at (t1, y1), for a sample that falls on it.  Returns how many
  * samples it passed. */
 size_t sampler_step(run_sampler *s, double t0, const double *y0, const double *f0, double t1,
-                    const double *y1, const double *f1);
+                    const double *y1, const double *f1, const gearbox_eval *o1);
 
 /* ---- jumps and contacts ---- */
 
