@@ -23,7 +23,7 @@
  * redone to land on it, then hopped and laddered the same way. */
 /* complex products without the C99 Annex G recovery of infinities and NaNs
  * (the values here are finite, and a non-finite state ends the run) */
-#pragma GCC optimize("cx-limited-range")
+#pragma GCC optimize("O3", "unroll-loops", "cx-limited-range")
 #include "integrate_step.h"
 
 #include <complex.h>
