@@ -239,7 +239,12 @@ static stepper *radau_alloc(const stepper_type *type, const gearbox_model *m, co
     }
     s->base.type = type;
     s->m = m;
-    int spp = c->steps_per_sample > 0 ? c->steps_per_sample : 2;
+    /* the accuracy it trades for speed, from rtol: one step per sample at
+     * rtol >= 1e-5 (about 1.5x faster; ay1 8e-4 from the reference
+     * healthy, 3e-2 at 100 um: docs/model.md), two below */
+    int spp = c->steps_per_sample;
+    if (spp <= 0)
+        spp = c->rtol >= 1e-5 ? 1 : 2;
     s->rate = spp * c->fs;
     s->base.h = 1 / s->rate;
     s->k_next = 1;
