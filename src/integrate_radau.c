@@ -579,6 +579,8 @@ static int radau_advance(stepper *b, double *tp, double t_end, double *y, const 
         ladder_step = 1;
         to_grid = 0;
     }
+    if (dt < h + 1e-6)
+        dt = run_jump_refine(m, t, y, o, dt, dt > 2e-6 ? 1e-9 : 1e-13);
     if (dt < h) {
         double margin = fmax(1e-7, 1e-3 * dt);
         h = dt > 2 * margin ? dt - margin : dt - 1e-11;

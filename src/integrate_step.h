@@ -82,6 +82,13 @@ size_t sampler_step(run_sampler *s, double t0, const double *y0, const double *f
 /* The time to the next stiffness jump at the present angles and speed
  * (INFINITY when there is none to predict). */
 double run_next_jump(const gearbox_model *m, const gearbox_eval *o);
+/* The same, dt, made exact to prec by bisection on the tooth pairs along
+ * the pinion angles extrapolated with their speeds and accelerations from
+ * (t, y) (run_next_jump holds the present speed and the contact frame of the
+ * present centre distance: at 100 um eccentricity the frame moves by 1 % of
+ * the approach). */
+double run_jump_refine(const gearbox_model *m, double t, const double *y, const gearbox_eval *o, double dt,
+                       double prec);
 
 /* The contact mode of each mesh: 1 drive side, 2 drive side clamped at
  * F = 0, 0 apart, -1 back side, -2 back side clamped.  A change of either is
