@@ -561,7 +561,16 @@ static int radau_advance(stepper *b, double *tp, double t_end, double *y, const 
         return GSL_SUCCESS;
     }
     /* a stiffness jump: land short of it, hop across, ladder on */
+    double h = tg - t;
+    int to_grid = 1, ladder_step = 0;
+    if (s->ladder > 0 && s->ladder < h) {
+        h = s->ladder;
+        ladder_step = 1;
+        to_grid = 0;
+    }
     double dt = run_next_jump(m, o);
+    if (dt < h + 1e-6)
+        dt = run_jump_refine(m, t, y, o, dt, dt > 2e-6 ? 1e-9 : 1e-13);
     if (dt < 2e-11 && t + dt + 1e-11 < tg) {
         double hop = dt + 1e-11;
         for (size_t i = 0; i < n; i++)
@@ -572,16 +581,7 @@ static int radau_advance(stepper *b, double *tp, double t_end, double *y, const 
         start_ladder(s);
         return GSL_SUCCESS;
     }
-    double h = tg - t;
-    int to_grid = 1, ladder_step = 0;
-    if (s->ladder > 0 && s->ladder < h) {
-        h = s->ladder;
-        ladder_step = 1;
-        to_grid = 0;
-    }
-    if (dt < h + 1e-6)
-        dt = run_jump_refine(m, t, y, o, dt, dt > 2e-6 ? 1e-9 : 1e-13);
-    if (dt < h) {
+    if (dt < h && dt >= 2e-11) {   /* (nearer, the grid point is nearer still) */
         double margin = fmax(1e-7, 1e-3 * dt);
         h = dt > 2 * margin ? dt - margin : dt - 1e-11;
         ladder_step = to_grid = 0;
