@@ -150,6 +150,14 @@ void sampler_fixed_step(run_sampler *s, double h)
         for (int i = 0; i < s->nx; i++)
             s->phi[i][j] = x[i];
     }
+    /* the sections are a cascade: a state depends on its own section's and
+     * the earlier ones' (phi is block lower triangular) */
+    for (int i = 0; i < s->nx; i++) {
+        s->ncol[i] = 0;
+        for (int j = 0; j < s->nx; j++)
+            if (s->phi[i][j] != 0)
+                s->ncol[i] = j + 1;
+    }
     for (int k = 0; k < 4; k++) {
         double p[4] = {0, 0, 0, 0};
         p[k] = 1;
@@ -172,7 +180,7 @@ static void filters_fixed(run_sampler *s, double h, const double *y0, const doub
         filter_get(&s->aa[i], x);
         for (int a = 0; a < s->nx; a++) {
             double v = s->gam[a][0] * p[0] + s->gam[a][1] * p[1] + s->gam[a][2] * p[2] + s->gam[a][3] * p[3];
-            for (int b = 0; b < s->nx; b++)
+            for (int b = 0; b < s->ncol[a]; b++)
                 v += s->phi[a][b] * x[b];
             xn[a] = v;
         }

@@ -62,6 +62,7 @@ typedef struct run_sampler {
     int nx;                      /* filter states */
     double phi[2 * AA_SECTIONS_MAX + 1][2 * AA_SECTIONS_MAX + 1];
     double gam[2 * AA_SECTIONS_MAX + 1][4];
+    int ncol[2 * AA_SECTIONS_MAX + 1];   /* phi's nonzero columns per row */
 } run_sampler;
 
 /* Filters settled on the start's velocities; records sample 0 if kept. */
