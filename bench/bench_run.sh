@@ -15,19 +15,20 @@ trap 'rm -rf "$tmp"' EXIT
 # the run-up)
 wall() { echo "$1" | sed 's/.* samples at [0-9.e+]* Hz, \([0-9.e+-]*\) s wall.*/\1/'; }
 ratio() { # name target msbdf-wall radau-wall
-    r=$(echo "$3 / $4" | bc -l)
-    ok=$(echo "$r >= $2" | bc -l)
-    printf '%s: radau %.2fx faster than msbdf (target %sx)%s\n' "$1" "$r" "$2" "$([ "$ok" -eq 1 ] && echo '' || echo ', BELOW TARGET')"
+    ratio_x=$(echo "$3 / $4" | bc -l)
+    ratio_ok=$(echo "$ratio_x >= $2" | bc -l)
+    printf '%s: radau %.2fx faster than msbdf (target %sx)%s\n' "$1" "$ratio_x" "$2" \
+        "$([ "$ratio_ok" -eq 1 ] && echo '' || echo ', BELOW TARGET')"
 }
-for case in "ecc0:set ecc 0um; run:4" "ecc100:set ecc 100um; run:3" \
+for c in "ecc0:set ecc 0um; run:4" "ecc100:set ecc 100um; run:3" \
             "runup:set ecc 0um; run duration=4s runup=600:2400rpm:3"; do
-    name=${case%%:*}; rest=${case#*:}; cmd=${rest%:*}; target=${rest##*:}
+    name=${c%%:*}; rest=${c#*:}; cmd=${rest%:*}; target=${rest##*:}
     m=$(./gearscope -c "$cmd solver=msbdf" | grep '^run:')
     r=$(./gearscope -c "$cmd solver=radau" | grep '^run:')
     echo "gearscope $name, msbdf: $m"
     echo "gearscope $name, radau: $r"
-    ratio "$name" "$target" "$(wall "$m")" "$(wall "$r")"
     wall "$r" > "$tmp/wall_$name"
+    ratio "$name" "$target" "$(wall "$m")" "$(wall "$r")"
 done
 cp "$tmp/wall_ecc0" "$tmp/wall0"
 cp "$tmp/wall_ecc100" "$tmp/wall100"
