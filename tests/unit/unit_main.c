@@ -12,6 +12,7 @@ void test_beam_reference(void);
 void test_gear(void);
 void test_literature(void);
 void test_dynamics(void);
+void test_solver(void);
 void test_analysis(void);
 void test_gnuplot(void);
 void test_tui_plot(void);
@@ -22,7 +23,7 @@ void test_diag(void);
 void test_dsp(void);
 void test_fuzz_regress(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, test_import, test_diag, test_dsp, test_fuzz_regress, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_solver, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, test_import, test_diag, test_dsp, test_fuzz_regress, NULL};
 
 int main(void)
 {
