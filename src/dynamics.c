@@ -9,7 +9,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 
-#define PI 3.14159265358979323846
 
 static const char *const dof_names[DOF] = {"y1", "y2", "y3", "theta_m", "theta1",
                                            "theta2", "theta3", "theta4", "theta_l"};

@@ -15,7 +15,7 @@
 #include "signals.h"
 
 typedef enum solver_kind {
-    SOLVER_AUTO, SOLVER_RKF45, SOLVER_RK8PD, SOLVER_MSBDF, SOLVER_RK4IMP, SOLVER_BSIMP
+    SOLVER_AUTO, SOLVER_RKF45, SOLVER_RK8PD, SOLVER_MSBDF, SOLVER_RK4IMP, SOLVER_BSIMP, SOLVER_RADAU
 } solver_kind;
 
 typedef struct run_config {
@@ -31,11 +31,15 @@ typedef struct run_config {
     void (*progress)(void *arg, double t, double duration, const signal_set *so_far);
     void *progress_arg;
     double progress_every;
+    /* radau only: its steps per output sample (1, 2 or 4; 0: 2) and
+     * Newton's tolerance, m on the line of action (0: 1e-14) */
+    int steps_per_sample;
+    double newton_tol;
 } run_config;
 
 typedef struct run_report {
     char solver[16];
-    char why[200];          /* why auto chose it */
+    char why[320];          /* why auto chose it */
     long steps;
     long restarts;          /* at stiffness jumps */
     long hops;              /* Euler hops across other discontinuities (impacts) */
