@@ -58,7 +58,6 @@
 #include "check.h"
 #include "gear.h"
 
-#define PI 3.14159265358979323846
 
 /* one pair at the pitch point, two pairs in the middle of the double zone
  * (pinion rotation Td/2 and Td/2 + tp from the start of contact), and min,

@@ -10,7 +10,6 @@
 
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 
 static int smooth_model(gs_session *s, gearbox_model *m)
 {

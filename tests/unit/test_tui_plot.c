@@ -1,10 +1,10 @@
 /* test_tui_plot.c - the dashboard's renderer: where data, ticks and labels land. */
 #include "check.h"
+#include "gs.h"
 #include "tui_plot.h"
 
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 
 /* Does row r of the plot area hold any trace dot? */
 static int row_has_trace(const tp_grid *g, const tp_plot *p, int r)
