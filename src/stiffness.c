@@ -134,14 +134,29 @@ int mesh_eval_build(mesh_eval *m, const pair_geom *nominal, double ecc, double g
             y[i] = pair_stiffness_at(p, x[i], foundation);
         }
         gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, (size_t)n);
-        if (!sp || gsl_spline_init(sp, x, y, (size_t)n) != 0) {
+        double *c = malloc(4 * (size_t)(n - 1) * sizeof *c);
+        if (!sp || !c || gsl_spline_init(sp, x, y, (size_t)n) != 0) {
             gsl_spline_free(sp);
+            free(c);
             free(x);
             mesh_eval_free(m);
             return gs_fail(e, "cannot build the pair stiffness spline");
         }
-        m->spline[k] = sp;
+        /* the spline's second derivative is linear on each interval: its
+         * values at the knots give the interval's cubic exactly */
+        for (int i = 0; i + 1 < n; i++) {
+            double h = x[i + 1] - x[i], y2a = gsl_spline_eval_deriv2(sp, x[i], NULL);
+            double y2b = i + 2 < n ? gsl_spline_eval_deriv2(sp, x[i + 1], NULL) : 0;  /* natural end */
+            c[4 * i] = y[i];
+            c[4 * i + 2] = 0.5 * y2a;
+            c[4 * i + 3] = (y2b - y2a) / (6 * h);
+            c[4 * i + 1] = (y[i + 1] - y[i]) / h - h * (2 * y2a + y2b) / 6;
+        }
+        gsl_spline_free(sp);
+        m->cubic[k] = c;
     }
+    m->nknots = n;
+    m->dx = (m->s_hi - m->s_lo) / (n - 1);
     free(x);
     /* the mean, over one revolution (or one cycle when healthy) */
     int cycles = m->nodes == 3 ? nominal->g1.z : 1, samples = cycles * points_per_cycle * 4;
@@ -155,19 +170,38 @@ int mesh_eval_build(mesh_eval *m, const pair_geom *nominal, double ecc, double g
 void mesh_eval_free(mesh_eval *m)
 {
     for (int k = 0; k < 3; k++) {
-        gsl_spline_free(m->spline[k]);
-        m->spline[k] = NULL;
+        free(m->cubic[k]);
+        m->cubic[k] = NULL;
     }
 }
 
-/* k_pair(s) at centre distance offset da = a - a0 (|da| <= e). */
+/* the interval of s on the knots and the offset t into it (s within
+ * [s_lo, s_hi], as every contact position is: pair_k's callers keep s in
+ * [s0, s1]) */
+static inline const double *interval_of(const mesh_eval *m, const double *cubic, double s, double *t)
+{
+    int i = (int)((s - m->s_lo) / m->dx);
+    i = i < 0 ? 0 : i > m->nknots - 2 ? m->nknots - 2 : i;
+    *t = s - (m->s_lo + i * m->dx);
+    return cubic + 4 * i;
+}
+
+static inline double cubic_at(const double *c, double t)
+{
+    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+}
+
+/* k_pair(s) at centre distance offset da = a - a0 (|da| <= e).  The three
+ * splines share their knots: one interval lookup serves all three. */
 static double pair_k(const mesh_eval *m, double s, double da)
 {
+    double t;
+    const double *c0 = interval_of(m, m->cubic[0], s, &t);
     if (m->nodes == 1)
-        return gsl_spline_eval(m->spline[0], s, NULL);
+        return cubic_at(c0, t);
     double u = da / m->ecc;   /* -1 .. 1: Lagrange weights on -1, 0, 1 */
-    double k0 = gsl_spline_eval(m->spline[0], s, NULL), k1 = gsl_spline_eval(m->spline[1], s, NULL);
-    double k2 = gsl_spline_eval(m->spline[2], s, NULL);
+    size_t off = (size_t)(c0 - m->cubic[0]);
+    double k0 = cubic_at(c0, t), k1 = cubic_at(m->cubic[1] + off, t), k2 = cubic_at(m->cubic[2] + off, t);
     return k0 * 0.5 * u * (u - 1) + k1 * (1 - u * u) + k2 * 0.5 * u * (u + 1);
 }
 

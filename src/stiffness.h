@@ -71,7 +71,13 @@ typedef struct mesh_eval {
     double rbs, tip2;       /* rb1 + rb2, sqrt(ra2^2 - rb2^2) */
     int nodes;              /* 1 (e = 0) or 3 centre distances */
     double s_lo, s_hi;      /* the spline's span along the line of action */
-    void *spline[3];        /* gsl_spline of k_pair(s) at a0 - e, a0, a0 + e */
+    /* k_pair(s) at a0 - e, a0, a0 + e: GSL's natural cubic spline through
+     * nknots equally spaced knots from s_lo (dx apart), kept as its
+     * polynomial a + b t + c t^2 + d t^3 on each interval (4 per interval)
+     * so that an evaluation indexes the interval instead of searching it */
+    double *cubic[3];
+    int nknots;
+    double dx;
     double k_mean;          /* mean over one mesh cycle (e = 0) or revolution */
 } mesh_eval;
 
