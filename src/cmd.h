@@ -158,6 +158,8 @@ extern const command_def cmd_filter, cmd_envelope, cmd_kurtogram, cmd_integrate,
 extern const opt_def envelope_options[];
 /* measured-record diagnosis (cmd_diag.c) */
 extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
+/* model-based diagnosis (cmd_fit.c) */
+extern const command_def cmd_fit;
 int export_indicators(gs_ctx *ctx, int argc, lex_word *argv);
 extern const opt_def indicators_options[];   /* indicators' and export indicators' */
 

@@ -114,15 +114,17 @@ static int features_of(const spectrum *s, const fit_lines *L, double *f, double 
 }
 
 /* The variance, in dB^2, that noise of floor N (the three bins' sum) gives
- * the power P of a line measured over nseg segments: per segment, the
- * three Hann bins of noise alone have a relative variance of 0.537 (their
- * complex values correlate by -2/3 and 1/6 at one and two bins), and a
- * line of power S = P - N adds about 0.67 S N; in dB by the delta method. */
+ * the power P of a line measured over nseg segments.  Per segment: the
+ * three Hann bins of noise alone have a variance of 0.537 N^2 (their
+ * complex values correlate by -2/3 and 1/6 at one and two bins); a line
+ * of power S = P - N adds 2 mu sum_jk a_j a_k rho_jk = 1.30 S N (a
+ * bin-centred line's bins are A, -A/2, -A/2; mu = N / 3, S = 1.5 A^2);
+ * in dB by the delta method. */
 static double noise_var(double P, double N, size_t nseg)
 {
     if (!(P > 0) || !(N > 0))
         return 0;
-    double S = fmax(P - N, 0), rel = (0.537 * N * N + 0.67 * S * N) / (P * P) / (double)nseg;
+    double S = fmax(P - N, 0), rel = (0.537 * N * N + 1.30 * S * N) / (P * P) / (double)nseg;
     double c = 10 / log(10);
     return c * c * rel;
 }
@@ -318,7 +320,7 @@ static int interval_end(search_ctx *c, int dir, double level, double *end, int *
         double xc = xa + (xb - xa) * (-ja) / (jb - ja);
         *end = xc;
         *open = 0;
-        if (fabs(xb - xa) <= s->tol)
+        if (fabs(xb - xa) <= fmax(s->tol, FIT_CI_RTOL * fabs(xc - s->best)))
             return GS_OK;
         /* keep each step away from the ends, so the bracket shrinks on both sides */
         double m = 0.1 * fabs(xb - xa);
@@ -332,7 +334,7 @@ static int interval_end(search_ctx *c, int dir, double level, double *end, int *
         if (J < s->Jmin) {          /* a lower point than Brent's: the interval is about it */
             s->best = xc;
             s->Jmin = J;
-            level = J + FIT_DCHI2;
+            level = J + s->dJ;
         }
     }
     return GS_OK;
@@ -343,10 +345,12 @@ int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e)
     search_ctx c = {s, f, arg, e, 0};
     s->npts = 0;
     s->brent_iter = 0;
+    if (!(s->dJ > 0))
+        s->dJ = FIT_DCHI2;
     if (s->ngrid < 3 || s->ngrid > FIT_GRID_MAX || !(s->hi > s->lo) || !(s->tol > 0))
         return gs_fail(e, "fit: a range LO < HI and from 3 to %d grid points, got %.6g .. %.6g and %d",
                        FIT_GRID_MAX, s->lo, s->hi, s->ngrid);
-    double gx[FIT_GRID_MAX], gJ[FIT_GRID_MAX];
+    double *gx = s->gx, *gJ = s->gJ;
     for (int i = 0; i < s->ngrid; i++) {
         double u = (double)i / (s->ngrid - 1);
         gx[i] = s->lo + (s->hi - s->lo) * u * u;
@@ -387,7 +391,7 @@ int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e)
             if (gsl_min_fminimizer_iterate(mz) != GSL_SUCCESS)
                 break;
             status = gsl_min_test_interval(gsl_min_fminimizer_x_lower(mz), gsl_min_fminimizer_x_upper(mz),
-                                           s->tol, 0);
+                                           s->tol, FIT_RTOL);
         }
         if (mz)
             gsl_min_fminimizer_free(mz);
@@ -398,14 +402,31 @@ int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e)
             return gs_fail(e, "fit: out of memory");
     }
     least(s, &s->best, &s->Jmin);
-    if (interval_end(&c, -1, s->Jmin + FIT_DCHI2, &s->ci_lo, &s->lo_open) != GS_OK)
+    if (interval_end(&c, -1, s->Jmin + s->dJ, &s->ci_lo, &s->lo_open) != GS_OK)
         return GS_ERR;
     double best = s->best;
-    if (interval_end(&c, +1, s->Jmin + FIT_DCHI2, &s->ci_hi, &s->hi_open) != GS_OK)
+    if (interval_end(&c, +1, s->Jmin + s->dJ, &s->ci_hi, &s->hi_open) != GS_OK)
         return GS_ERR;
-    if (s->best != best && interval_end(&c, -1, s->Jmin + FIT_DCHI2, &s->ci_lo, &s->lo_open) != GS_OK)
+    if (s->best != best && interval_end(&c, -1, s->Jmin + s->dJ, &s->ci_lo, &s->lo_open) != GS_OK)
         return GS_ERR;
     return GS_OK;
+}
+
+int fit_search_minima(const fit_search *s, double below)
+{
+    int n = 0;
+    for (int i = 0; i < s->npts; i++)
+        if (s->J[i] < below && (i == 0 || s->J[i] < s->J[i - 1]) && (i == s->npts - 1 || s->J[i] < s->J[i + 1]))
+            n++;
+    return n;
+}
+
+double fit_interval_level(size_t nseg)
+{
+    if (nseg < 2)
+        return NAN;
+    double t = gsl_cdf_tdist_Pinv(0.975, (double)(nseg - 1));
+    return t * t;
 }
 
 double fit_search_profile(const fit_search *s, double x)

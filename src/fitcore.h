@@ -99,26 +99,38 @@ double fit_objective(const fit_record *rec, const double *fmod);
  * the chi-square 99.9 % quantile for nf degrees of freedom. */
 double fit_threshold(int nf);
 
+/* J - Jmin of a 95 % interval when each feature's variance comes from nseg
+ * segments: t(0.975, nseg - 1)^2 (10.13 for 4 segments; FIT_DCHI2 = 3.84
+ * as nseg grows).  The t quantile, not the normal's, because the
+ * variances are estimated from nseg - 1 degrees of freedom. */
+double fit_interval_level(size_t nseg);
+
 /* ---- the search over one parameter ------------------------------------ */
 
 /* J at x (the caller runs the model); GS_ERR stops the search. */
 typedef int (*fit_eval_fn)(void *arg, double x, double *J, gs_err *e);
 
 #define FIT_GRID_MAX 33
+#define FIT_RTOL 0.01
+#define FIT_CI_RTOL 0.1
 #define FIT_PTS_MAX 128
 
 typedef struct fit_search {
     /* the request */
     double lo, hi;              /* the range searched */
     int ngrid;                  /* grid points, lo + (hi - lo) (i / (ngrid - 1))^2: denser at small x */
-    double tol;                 /* absolute tolerance of the minimum and the interval's ends */
+    double dJ;                  /* J - Jmin of the interval; 0: FIT_DCHI2 */
+    double tol;                 /* absolute tolerance of the minimum and the interval's ends, with a
+                                 * relative one: FIT_RTOL of the estimate, FIT_CI_RTOL of an end's
+                                 * distance from it */
     /* the result */
     int npts;                   /* every point evaluated, ascending x */
     double x[FIT_PTS_MAX], J[FIT_PTS_MAX];
     double best, Jmin;
-    double ci_lo, ci_hi;        /* J - Jmin <= FIT_DCHI2; a range end when the profile stays below */
+    double ci_lo, ci_hi;        /* J - Jmin <= dJ; a range end when the profile stays below */
     int lo_open, hi_open;       /* the interval reaches the range's end */
-    int grid_minima;            /* local minima of J over the grid: identifiability */
+    int grid_minima;            /* local minima of J over the grid */
+    double gx[FIT_GRID_MAX], gJ[FIT_GRID_MAX];  /* the grid */
     int brent_iter;
 } fit_search;
 
@@ -126,6 +138,10 @@ typedef struct fit_search {
  * its least point, then each end of the interval by regula falsi between
  * the points about it. */
 int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e);
+
+/* The profile's local minima (over every point evaluated) whose J is
+ * below `below` (identifiability: one minimum below fit_threshold's). */
+int fit_search_minima(const fit_search *s, double below);
 
 /* The search's profile, interpolated linearly between its points. */
 double fit_search_profile(const fit_search *s, double x);

@@ -30,6 +30,9 @@ void session_free(gs_session *s)
     stiffness_cache_free(&s->stiffness);
     session_sets_free(s);
     views_free(&s->views);
+    if (s->fit_free)
+        s->fit_free(s->fit);
+    s->fit = NULL;
 }
 
 static int unknown_param(const char *name, gs_err *e)

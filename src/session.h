@@ -41,6 +41,8 @@ typedef struct gs_session {
     gs_params run_params;       /* the parameters the last run used (with its options) */
     gs_params run_base;         /* the session's parameters when it ran */
     analysis_views views;       /* the last spectrum, peaks, maps */
+    void *fit;                  /* fit's cache and last fit (session_fit.c), freed by fit_free */
+    void (*fit_free)(void *fit);
 } gs_session;
 
 void session_init(gs_session *s);
