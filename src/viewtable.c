@@ -39,6 +39,8 @@ const view_kind view_kinds[] = {
      Q_FREQ, NULL, "the last kurtogram: level x frequency, colour the spectral kurtosis, the chosen band marked"},
     {"cepstrum", cepstrum_meta, &cmd_cepstrum, export_cepstrum, export_file_options, plot_kind_cepstrum, Q_TIME,
      NULL, "the last real cepstrum against the quefrency (s)"},
+    {"fit", NULL, NULL, NULL, NULL, plot_kind_fit, Q_NONE, NULL,
+     "the last fit: the objective's profile over ecc with the 95 % interval, the record's and model's spectra"},
     {"stiffness", NULL, NULL, export_stiffness, export_stiffness_options, plot_kind_stiffness, Q_NONE, "ecc",
      "the mesh stiffness of both stages over one pinion revolution, per eccentricity (the paper's Fig. 19)"},
     {"signals", NULL, NULL, export_signals, export_signals_options, NULL, Q_NONE, NULL,

@@ -122,5 +122,7 @@ int plot_kind_campbell(plot_job *j);
 int plot_kind_envelope(plot_job *j);
 int plot_kind_kurtogram(plot_job *j);
 int plot_kind_cepstrum(plot_job *j);
+/* model-based diagnosis (cmd_plot_fit.c) */
+int plot_kind_fit(plot_job *j);
 
 #endif
