@@ -10,9 +10,10 @@
  *     makes it large;
  *   - the search (grid, Brent, regula falsi) on closed-form objectives:
  *     an interior minimum and its interval, a minimum at the range's end
- *     (the interval open there), two minima counted on the grid, each
- *     point evaluated once;
- *   - the chi-square threshold against its tabulated value;
+ *     (the interval open there), two minima counted on the grid and
+ *     below a level, each point evaluated once;
+ *   - the chi-square threshold and the interval's t-quantile level
+ *     against their tabulated values;
  *   - bad input refused with its exact message. */
 #include "check.h"
 #include "fitcore.h"
@@ -186,6 +187,8 @@ static void test_search(void)
     s = (fit_search){.lo = 0, .hi = 500e-6, .ngrid = 9, .tol = 0.5e-6};
     check_int(fit_search_run(&s, objective, &c, &e), GS_OK, "search of two minima");
     check_int(s.grid_minima, 2, "two minima on the grid");
+    check_int(fit_search_minima(&s, 1), 1, "one minimum of the profile below J = 1 (the other's J is 2)");
+    check_int(fit_search_minima(&s, 5), 2, "two below J = 5");
     check_abs(s.best * 1e6, 100, 0.5, "the lower one found, um");
 
     s = (fit_search){.lo = 0, .hi = 500e-6, .ngrid = 2, .tol = 0.5e-6};
@@ -207,6 +210,8 @@ static void test_bad(void)
     check_int(fit_record_make(x, 3000, FS, 1000, &hi, &r, &e), GS_ERR, "a line above the band");
     check_str(e.msg, "fit: the line 20fm1 + 1fr1 (12420.7 Hz) is beyond the record's band (10000 Hz)", "its message");
     check_rel(fit_threshold(12), 32.909, 1e-4, "chi-square 99.9 % quantile, 12 dof");
+    check_rel(fit_interval_level(4), 3.182446 * 3.182446, 1e-6, "interval level of 4 segments: t(0.975, 3)^2");
+    check_rel(fit_interval_level(100000), FIT_DCHI2, 1e-3, "... of many: the chi-square's 3.84");
 }
 
 void test_fit(void)
