@@ -71,7 +71,12 @@ int plot_kind_fit(plot_job *j)
         rc = plot_set_text(j, "xlabel", "eccentricity [um]");
     if (rc == GS_OK)
         rc = plot_set_text(j, "ylabel", "objective J");
-    if (rc == GS_OK)
+    if (rc == GS_OK && !v->explained)   /* no interval: the estimate's line only */
+        rc = plot_gp(j, "set logscale y\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nset grid\n"
+                     "set key top right noenhanced\n"
+                     "set arrow 1 from %.12g,%.12g to %.12g,%.12g nohead lc rgb '#b2182b' lw 1.5\n",
+                     fs->lo * 1e6, fs->hi * 1e6, jlo, jhi, fs->best * 1e6, jlo, fs->best * 1e6, jhi);
+    else if (rc == GS_OK)
         rc = plot_gp(j, "set logscale y\nset xrange [%.12g:%.12g]\nset yrange [%.12g:%.12g]\nset grid\n"
                      "set key top right noenhanced\n"
                      "set object 1 rect from %.12g,%.12g to %.12g,%.12g behind fc rgb '#d6e4f5' fs solid 1 noborder\n"
@@ -80,7 +85,8 @@ int plot_kind_fit(plot_job *j)
                      fs->best * 1e6, jlo, fs->best * 1e6, jhi);
     char key[3][160];
     snprintf(key[0], sizeof key[0], "J(ecc) at the %d model runs", fs->npts);
-    snprintf(key[1], sizeof key[1], "Jmin + %.3g (the 95 %% interval, shaded)", fs->dJ);
+    snprintf(key[1], sizeof key[1], v->explained ? "Jmin + %.3g (the 95 %% interval, shaded)" : "Jmin + %.3g",
+             fs->dJ);
     snprintf(key[2], sizeof key[2], "threshold %.3g (not explained above)", v->threshold);
     char k0[400], k1[400], k2[400];
     if (rc == GS_OK)
@@ -121,8 +127,10 @@ int plot_kind_fit(plot_job *j)
     size_t nr = bins_in(&v->rec.avg, f0, f1), nm = bins_in(&v->model_spec, f0, f1);
     if (rc == GS_OK && (nr < 2 || nm < 2))
         rc = plot_fail(j, "plot fit: the spectra hold fewer than 2 bins over %.6g .. %.6g Hz", f0, f1);
+    if (rc == GS_OK && v->explained)
+        rc = plot_gp(j, "unset object 1\n");
     if (rc == GS_OK)
-        rc = plot_gp(j, "unset object 1\nunset arrow 1\nunset logscale y\nset xrange [%.12g:%.12g]\n"
+        rc = plot_gp(j, "unset arrow 1\nunset logscale y\nset xrange [%.12g:%.12g]\n"
                      "set autoscale y\nset key top right\n"
                      "plot '-' binary record=(%zu) format='%%float64%%float64' using 1:2 with lines lw 1.5 "
                      "lc rgb '#e08214' title %s, '-' binary record=(%zu) format='%%float64%%float64' using 1:2 "

@@ -402,6 +402,11 @@ int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e)
             return gs_fail(e, "fit: out of memory");
     }
     least(s, &s->best, &s->Jmin);
+    if (s->explain_max > 0 && s->Jmin > s->explain_max) {
+        s->ci_lo = s->ci_hi = NAN;
+        s->lo_open = s->hi_open = 0;
+        return GS_OK;
+    }
     if (interval_end(&c, -1, s->Jmin + s->dJ, &s->ci_lo, &s->lo_open) != GS_OK)
         return GS_ERR;
     double best = s->best;

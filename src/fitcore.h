@@ -120,6 +120,7 @@ typedef struct fit_search {
     double lo, hi;              /* the range searched */
     int ngrid;                  /* grid points, lo + (hi - lo) (i / (ngrid - 1))^2: denser at small x */
     double dJ;                  /* J - Jmin of the interval; 0: FIT_DCHI2 */
+    double explain_max;         /* no interval when Jmin is above it (0: always one) */
     double tol;                 /* absolute tolerance of the minimum and the interval's ends, with a
                                  * relative one: FIT_RTOL of the estimate, FIT_CI_RTOL of an end's
                                  * distance from it */
@@ -127,7 +128,8 @@ typedef struct fit_search {
     int npts;                   /* every point evaluated, ascending x */
     double x[FIT_PTS_MAX], J[FIT_PTS_MAX];
     double best, Jmin;
-    double ci_lo, ci_hi;        /* J - Jmin <= dJ; a range end when the profile stays below */
+    double ci_lo, ci_hi;        /* J - Jmin <= dJ; a range end when the profile stays below; NAN
+                                 * when Jmin is above explain_max */
     int lo_open, hi_open;       /* the interval reaches the range's end */
     int grid_minima;            /* local minima of J over the grid */
     double gx[FIT_GRID_MAX], gJ[FIT_GRID_MAX];  /* the grid */
@@ -135,8 +137,9 @@ typedef struct fit_search {
 } fit_search;
 
 /* Grid, then Brent (gsl_min_fminimizer_brent) in the grid's bracket of
- * its least point, then each end of the interval by regula falsi between
- * the points about it. */
+ * its least point, then (unless Jmin is above explain_max: the model does
+ * not explain the record, no run is spent on an interval) each end of the
+ * interval by regula falsi between the points about it. */
 int fit_search_run(fit_search *s, fit_eval_fn f, void *arg, gs_err *e);
 
 /* The profile's local minima (over every point evaluated) whose J is

@@ -336,6 +336,7 @@ int session_fit(gs_session *s, const fit_request *rq, const gs_hooks *h, const f
     v.search.ngrid = rq->grid > 0 ? rq->grid : 9;
     v.search.tol = 1e-6;
     v.search.dJ = fit_interval_level(v.rec.nseg);
+    v.search.explain_max = v.threshold;
     if (fit_search_run(&v.search, objective_at, &ev, e) != GS_OK) {
         fit_record_free(&v.rec);
         return GS_ERR;
