@@ -146,8 +146,9 @@ int fit_record_make(const double *x, size_t n, double fs, size_t seglen, const f
         return gs_fail(e, "fit: out of memory");
     spectrum one;
     double carrier[FIT_HARM_MAX];
+    size_t off = n - nseg * seglen;     /* the last nseg segments, as the average's */
     for (size_t s = 0; s < nseg; s++) {
-        if (fit_power_spectrum(x + s * seglen, seglen, fs, seglen, 1, &one, e) != GS_OK) {
+        if (fit_power_spectrum(x + off + s * seglen, seglen, fs, seglen, 1, &one, e) != GS_OK) {
             free(segf);
             return GS_ERR;
         }

@@ -279,6 +279,9 @@ int session_fit(gs_session *s, const fit_request *rq, const gs_hooks *h, const f
                        FIT_HARM_MAX, FIT_K_MAX, nharm, L.kmax);
     v.seg_seconds = FIT_SEG_FR1_BINS / L.fr1;
     size_t seglen = (size_t)lround(v.seg_seconds * sv.fs);
+    if (seglen < 16)
+        return gs_fail(e, "fit: '%s' at %.6g Hz holds %zu samples in 5 / fr1 = %.4g s; its spectra need at "
+                       "least 16", sv.ref, sv.fs, seglen, v.seg_seconds);
     if (sv.n / seglen < 3)
         return gs_fail(e, "fit: '%s' lasts %.4g s; its variance needs at least 3 segments of 5 / fr1 = %.4g s "
                        "(%.4g s)", sv.ref, (double)sv.n / sv.fs, v.seg_seconds, 3 * v.seg_seconds);
