@@ -89,7 +89,12 @@ static void print_fit(FILE *o, const fit_view *v, const gs_params *p)
     fprintf(o, "fit: model %s, runs of %.4g s (settle %.3g s, then %d segments), solver %s; %d model run%s, "
             "%d from the cache, %.3g s\n", v->model_signal, v->model_duration, v->settle, FIT_MODEL_SEGS,
             solver, v->runs, v->runs == 1 ? "" : "s", v->hits, v->wall);
-    if (s->npts)
+    if (s->npts && !v->explained)
+        fprintf(o, "fit: profile over %.4g .. %.4g um at %d points: %d local minim%s below the threshold %.3g "
+                "(chi-square 99.9 %%, %d features), %d on the grid of %d; no interval (not explained)\n",
+                s->lo * 1e6, s->hi * 1e6, s->npts, v->minima, v->minima == 1 ? "um" : "a", v->threshold,
+                v->rec.nf, s->grid_minima, s->ngrid);
+    else if (s->npts)
         fprintf(o, "fit: profile over %.4g .. %.4g um at %d points: %d local minim%s below the threshold %.3g "
                 "(chi-square 99.9 %%, %d features), %d on the grid of %d; interval J - Jmin <= %.3g "
                 "(t(0.975, %zu)^2)%s%s\n",
