@@ -49,6 +49,12 @@ $(B) $(B)/unit:
 HOT_OPT  ?= -O3 -fno-math-errno -fno-trapping-math
 $(B)/analysis.o $(B)/ordertrack.o: CFLAGS += $(HOT_OPT) -pthread
 $(B)/workpool.o: CFLAGS += -pthread
+# radau's 9 x 9 solves and stage loops have fixed trip counts (-O3
+# -funroll-loops), and its complex products need no C99 Annex G recovery of
+# infinities and NaNs (-fcx-limited-range: the values are finite, and a
+# non-finite state ends the run)
+RADAU_OPT ?= -O3 -funroll-loops -fcx-limited-range
+$(B)/integrate_radau.o: CFLAGS += $(RADAU_OPT)
 LDLIBS   += -pthread
 
 $(B)/libgearscope.a: $(LIB_OBJ)

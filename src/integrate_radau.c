@@ -21,9 +21,6 @@
  * (d = +-b, or the force clamp) or an unpredicted jump inside a step is
  * located on the step's collocation polynomial by bisection and the step
  * redone to land on it, then hopped and laddered the same way. */
-/* complex products without the C99 Annex G recovery of infinities and NaNs
- * (the values here are finite, and a non-finite state ends the run) */
-#pragma GCC optimize("O3", "unroll-loops", "cx-limited-range")
 #include "integrate_step.h"
 
 #include <complex.h>
