@@ -160,5 +160,9 @@ extern const opt_def envelope_options[];
 extern const command_def cmd_tacho, cmd_tsa, cmd_indicators;
 int export_indicators(gs_ctx *ctx, int argc, lex_word *argv);
 extern const opt_def indicators_options[];   /* indicators' and export indicators' */
+/* parameter studies (cmd_sweep.c); gearscope --case DIR N runs one case:
+ * its exit status 0 done, 1 failed, 2 usage */
+extern const command_def cmd_sweep;
+int sweep_case_main(gs_ctx *ctx, const char *dir, const char *num);
 
 #endif

@@ -14,7 +14,7 @@ const command_def *const command_table[] = {
     &cmd_signals, &cmd_drop, &cmd_import, &cmd_spectrum, &cmd_peaks, &cmd_stft, &cmd_waterfall,
     &cmd_rpmmap, &cmd_ordermap, &cmd_orderspectrum,
     &cmd_filter, &cmd_envelope, &cmd_kurtogram, &cmd_integrate, &cmd_cepstrum,
-    &cmd_tacho, &cmd_tsa, &cmd_indicators,
+    &cmd_tacho, &cmd_tsa, &cmd_indicators, &cmd_sweep,
     &cmd_plot, &cmd_export, &cmd_history, &cmd_tui,
     &cmd_quit, NULL,
 };

@@ -24,7 +24,7 @@
 
 static const char usage_text[] =
     "usage: gearscope [-q] [FILE.gsc [ARGS...] | -c 'CMD; CMD' | -i FILE.gsc [ARGS...] | --tui]\n"
-    "       gearscope --help | --version\n";
+    "       gearscope --case DIR N | --help | --version\n";
 
 static const char help_text[] =
     "gearscope: an interactive workbench for the dynamics and vibration diagnosis\n"
@@ -38,6 +38,8 @@ static const char help_text[] =
     "                            stops the rest unless onerror is continue)\n"
     "  gearscope -i FILE.gsc [ARGS]  run a command file, then stay interactive\n"
     "  gearscope --tui           the full-screen dashboard\n"
+    "  gearscope --case DIR N    case N of the sweep study in DIR (what sweep's\n"
+    "                            engines run; docs/sweep.md)\n"
     "  -q                        no greeting at the prompt\n"
     "  --help, --version         this text; the version\n"
     "\n"
@@ -59,7 +61,7 @@ static char **commands;     /* each -c, in order (static: reachable on every way
 int main(int argc, char **argv)
 {
     int quiet = 0, tui = 0;
-    const char *then_interactive = NULL, *script = NULL;
+    const char *then_interactive = NULL, *script = NULL, *case_dir = NULL, *case_num = NULL;
     commands = calloc((size_t)argc, sizeof *commands);
     int ncommands = 0;
     if (!commands) {
@@ -87,6 +89,13 @@ int main(int argc, char **argv)
                 first_arg = i;
                 break;
             }
+        } else if (!strcmp(a, "--case")) {
+            /* one case of a sweep's study (docs/sweep.md): the engines' command */
+            if (i + 2 >= argc || i + 3 != argc)
+                return usage_error("--case takes a study DIR and a case number N, and nothing after%s", "");
+            case_dir = argv[i + 1];
+            case_num = argv[i + 2];
+            break;
         } else if (!strcmp(a, "--tui")) {
             tui = 1;
         } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -130,6 +139,13 @@ int main(int argc, char **argv)
     gs_catch_fatal();
 
     int rc = 0;
+    if (case_dir) {
+        rc = sweep_case_main(&ctx, case_dir, case_num);
+        free(commands);
+        session_free(&session);
+        analysis_cleanup();
+        return rc;
+    }
     if (tui) {
         ctx.interactive = 1;
         int r = tui_run(&ctx, 0);

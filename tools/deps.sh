@@ -9,7 +9,8 @@ set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
       libmatio-dev libsndfile1-dev zlib1g-dev
-      gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc"
+      gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc
+      parallel slurmctld slurmd slurm-client munge"
 
 missing=""
 for p in $pkgs; do

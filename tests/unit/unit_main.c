@@ -21,8 +21,9 @@ void test_import(void);
 void test_diag(void);
 void test_dsp(void);
 void test_fuzz_regress(void);
+void test_sweep(void);
 
-static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, test_import, test_diag, test_dsp, test_fuzz_regress, NULL};
+static const test_group groups[] = {test_units, test_lexer, test_params, test_beam_reference, test_gear, test_literature, test_dynamics, test_analysis, test_gnuplot, test_tui_plot, test_opts, test_views, test_import, test_diag, test_dsp, test_fuzz_regress, test_sweep, NULL};
 
 int main(void)
 {
