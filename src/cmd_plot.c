@@ -44,6 +44,9 @@ static const opt_def plot_options[] = {
     OPT_TEXT_(plot_request, orders, "orders", NULL, "fm1, 2fm1 and fm2", "plot rpmmap: order lines, or none"),
     OPT_TEXT_(plot_request, ecc, "ecc", "0,50,100um", NULL, "plot stiffness: the eccentricities"),
     OPT_TEXT_(plot_request, rpm, "rpm", NULL, "0 to 1.5 x speed", "plot campbell: the speeds LO:HI"),
+    OPT_TEXT_(plot_request, study, "study", NULL, NULL, "plot sweep: the study's directory (required)"),
+    OPT_TEXT_(plot_request, x, "x", NULL, "the first parameter swept", "plot sweep: the parameter across"),
+    OPT_TEXT_(plot_request, y, "y", NULL, NULL, "plot sweep: the feature up, a column of results.csv (required)"),
     OPT_END,
 };
 
@@ -751,7 +754,7 @@ static const char *plot_choice(int i)
 const command_def cmd_plot = {
     "plot", do_plot,
     "plot KIND [file=PATH] [t0= t1= | f0= f1= | rpm0= rpm1=] [db=on|off] [size=WxH] [signals=LIST] [orders=LIST|none] "
-    "[ecc=LIST] [rpm=LO:HI]",
+    "[ecc=LIST] [rpm=LO:HI] [study=DIR x=PARAM y=FEATURE]",
     "render a result to PNG through gnuplot",
     "KIND is time (signals=LIST, default the signal parameter, stacked, from..to\n"
     "in s), spectrum (the last spectrum, linear or dB, its labelled peaks\n"
@@ -766,7 +769,8 @@ const command_def cmd_plot = {
     "with its band, its peaks marked; f0..f1 in Hz; signals=LIST overlays),\n"
     "kurtogram (levels x frequency, colour the spectral kurtosis, linear, the\n"
     "band of highest kurtosis framed) and cepstrum (against quefrency, t0..t1\n"
-    "in s, from 1 ms by default).  Colour maps are in dB (the colour bar says re\n"
+    "in s, from 1 ms by default), and sweep (study=DIR's feature y= against its\n"
+    "parameter x=, a line per value of the others).  Colour maps are in dB (the colour bar says re\n"
     "what, 80 dB deep) unless db=off; line plots follow the view's db.  The\n"
     "picture is pngcairo, size=1200x800 by default, titled with the session's\n"
     "key parameters, axes with units.  It goes to file=PATH, or to\n"

@@ -15,6 +15,7 @@ typedef struct plot_request {
     opt_text file, t0, t1, f0, f1, rpm0, rpm1;
     opt_num db;
     opt_text size, signals, orders, ecc, rpm;
+    opt_text study, x, y;       /* plot sweep (cmd_plot_sweep.c) */
 } plot_request;
 
 

@@ -45,6 +45,8 @@ const view_kind view_kinds[] = {
      "a set's signals over a span: csv, wav, flac, mat or uff"},
     {"campbell", NULL, NULL, export_campbell, export_campbell_options, plot_kind_campbell, Q_NONE, "rpm",
      "the Campbell table: the damped modes beside the excitation lines against the pinion speed"},
+    {"sweep", NULL, NULL, NULL, NULL, plot_kind_sweep, Q_NONE, "study x y",
+     "a sweep's feature against one of its parameters, a line per value of the others (study= x= y=)"},
     {"indicators", NULL, NULL, export_indicators, indicators_options, NULL, Q_NONE, NULL,
      "condition indicators of signals side by side, as the indicators command prints them"},
     {NULL, NULL, NULL, NULL, NULL, NULL, Q_NONE, NULL, NULL},

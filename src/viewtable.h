@@ -122,5 +122,7 @@ int plot_kind_campbell(plot_job *j);
 int plot_kind_envelope(plot_job *j);
 int plot_kind_kurtogram(plot_job *j);
 int plot_kind_cepstrum(plot_job *j);
+/* a sweep's feature against a parameter (cmd_plot_sweep.c) */
+int plot_kind_sweep(plot_job *j);
 
 #endif
