@@ -26,14 +26,6 @@ static int column_of(const sweep_table *t, const char *name)
     return -1;
 }
 
-/* A cell as a number; NAN when empty or not one. */
-static double number(const char *s)
-{
-    char *end;
-    double v = s[0] ? strtod(s, &end) : NAN;
-    return s[0] && !*end ? v : NAN;
-}
-
 typedef struct point {
     double x, y;
 } point;
@@ -129,7 +121,7 @@ int plot_kind_sweep(plot_job *j)
     for (long g = 0; g < nlines; g++)
         npts[g] = 0;
     for (long r = 0; r < t.nrows; r++)
-        if (isfinite(number(t.cell[r][yc])))
+        if (isfinite(sweep_table_number(&t, r, yc)))
             npts[line[r]]++, plotted++;
     if (plotted == 0) {
         free(line);
@@ -174,8 +166,8 @@ int plot_kind_sweep(plot_job *j)
     for (long g = 0; g < nlines && rc == GS_OK; g++) {
         long n = 0;
         for (long r = 0; r < t.nrows; r++)
-            if (line[r] == g && isfinite(number(t.cell[r][yc])))
-                pts[n++] = (point){number(t.cell[r][1 + xa]), number(t.cell[r][yc])};
+            if (line[r] == g && isfinite(sweep_table_number(&t, r, yc)))
+                pts[n++] = (point){sweep_table_number(&t, r, 1 + xa), sweep_table_number(&t, r, yc)};
         if (!n)
             continue;
         qsort(pts, (size_t)n, sizeof *pts, by_x);

@@ -131,7 +131,7 @@ static int run_study(gs_ctx *ctx, const sweep_study *st, const sweep_options *o)
                     st->dir);
         return GS_OK;
     case ENGINE_PARALLEL:
-        rc = sweep_run_parallel(st, jobs, &t, &ctx->err);
+        rc = sweep_run_parallel(st, exe, jobs, &t, &ctx->err);
         break;
     default: {
         bar_state b = {ctx->err_out, 0};
@@ -279,7 +279,7 @@ static int do_sweep(gs_ctx *ctx, int argc, lex_word *argv)
         goto out;
     }
     char exe[PATH_MAX];
-    if (self_exe(ctx, exe, sizeof exe) != GS_OK)
+    if (self_exe(ctx, exe, sizeof exe) != GS_OK || sweep_engine_check((int)o.engine.v, &ctx->err) != GS_OK)
         goto out;
     int existing;
     int jobs = o.jobs.given ? (int)o.jobs.v : (int)cores();
@@ -379,7 +379,7 @@ int sweep_case_main(gs_ctx *ctx, const char *dir, const char *num)
 
 const command_def cmd_sweep = {
     "sweep", do_sweep,
-    "sweep PARAM=LO:HI:N|A,B,C ... do='CMDS' out=DIR [engine=local|parallel|slurm] [jobs=] [indicators=] "
+    "sweep PARAM=LO:HI:N|A,B,C ... do=\"CMDS\" out=DIR [engine=local|parallel|slurm] [jobs=] [indicators=] "
     "| sweep run|status|collect DIR",
     "parameter studies: many runs on local cores, GNU Parallel or a Slurm job array, one table of features",
     "Each PARAM=VALUES (a numeric parameter: LO:HI:N for N values evenly\n"

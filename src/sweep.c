@@ -449,12 +449,28 @@ static int dir_is_empty(const char *path)
     return empty;
 }
 
+int sweep_write_jobs(const sweep_study *st, const char *exe, gs_err *e)
+{
+    char qexe[2 * PATH_MAX + 8], qdir[2 * PATH_MAX + 8], path[PATH_MAX + 32];
+    if (sh_quote(exe, qexe, sizeof qexe) != GS_OK || sh_quote(st->dir, qdir, sizeof qdir) != GS_OK)
+        return gs_fail(e, "sweep: the program's or the study's path is too long");
+    text jobs = {0};
+    for (long k = 1; k <= st->ncases; k++)
+        tprintf(&jobs, "%s --case %s %ld\n", qexe, qdir, k);
+    snprintf(path, sizeof path, "%s/jobs.txt", st->dir);
+    return text_commit(&jobs, path, e);
+}
+
 int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, int jobs, int *existing,
                       gs_err *e)
 {
     *existing = 0;
     if (strchr(st->do_cmds, '\n') || strchr(st->do_cmds, '\r'))
         return gs_fail(e, "sweep: do= is one line of commands separated by ';'");
+    /* the job list is read a line per case */
+    if (strpbrk(st->dir, "\n\r") || strpbrk(exe, "\n\r"))
+        return gs_fail(e, "sweep: the study's path and the program's must not hold a line break (the job list "
+                       "is a line per case)");
     st->ncases = 1;
     for (int a = 0; a < st->naxes; a++) {
         st->ncases *= st->axis[a].n;
@@ -526,10 +542,7 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
     snprintf(path, sizeof path, "%s/cases", st->dir);
     if (make_dir(path, e) != GS_OK)
         return GS_ERR;
-    text man = {0}, jobsl = {0}, dof = {0};
-    char qexe[2 * PATH_MAX + 8], qdir[2 * PATH_MAX + 8];
-    if (sh_quote(exe, qexe, sizeof qexe) != GS_OK || sh_quote(st->dir, qdir, sizeof qdir) != GS_OK)
-        return gs_fail(e, "sweep: the program's or the study's path is too long");
+    text man = {0}, dof = {0};
     tprintf(&man, "%s%s sweep manifest\n# do: %s\ncase", CSV_MAGIC, GS_VERSION, st->do_cmds);
     for (int a = 0; a < st->naxes; a++) {
         tprintf(&man, ",");
@@ -552,14 +565,12 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
             axis_value(&man, st->axis[a].id, st->axis[a].si[case_index(st, k, a)]);
         }
         tprintf(&man, "\n");
-        tprintf(&jobsl, "%s --case %s %ld\n", qexe, qdir, k);
     }
     tprintf(&dof, "# gearscope sweep: the commands every case runs (do=)\n%s\n", st->do_cmds);
     snprintf(path, sizeof path, "%s/manifest.csv", st->dir);
     if (text_commit(&man, path, e) != GS_OK)
         goto fail;
-    snprintf(path, sizeof path, "%s/jobs.txt", st->dir);
-    if (text_commit(&jobsl, path, e) != GS_OK)
+    if (sweep_write_jobs(st, exe, e) != GS_OK)
         goto fail;
     snprintf(path, sizeof path, "%s/do.gsc", st->dir);
     if (text_commit(&dof, path, e) != GS_OK)
@@ -570,7 +581,6 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
     return text_commit(&stt, path, e);
 fail:
     free(man.s);
-    free(jobsl.s);
     free(dof.s);
     return GS_ERR;
 }
@@ -1076,12 +1086,21 @@ int sweep_run_local(const sweep_study *st, const char *exe, int jobs, const swee
     return rc;
 }
 
-int sweep_run_parallel(const sweep_study *st, int jobs, sweep_tally *t, gs_err *e)
+int sweep_engine_check(int engine, gs_err *e)
+{
+    if (engine == 1 && !on_path("parallel"))
+        return gs_fail(e, "sweep: engine=parallel needs GNU Parallel ('parallel' is not on PATH)");
+    if (engine == 2 && !on_path("sbatch"))
+        return gs_fail(e, "sweep: engine=slurm needs Slurm's sbatch ('sbatch' is not on PATH)");
+    return GS_OK;
+}
+
+int sweep_run_parallel(const sweep_study *st, const char *exe, int jobs, sweep_tally *t, gs_err *e)
 {
     memset(t, 0, sizeof *t);
     double start = now_s();
-    if (!on_path("parallel"))
-        return gs_fail(e, "sweep: engine=parallel needs GNU Parallel ('parallel' is not on PATH)");
+    if (sweep_engine_check(1, e) != GS_OK || sweep_write_jobs(st, exe, e) != GS_OK)
+        return GS_ERR;
     long before = 0;
     for (long k = 1; k <= st->ncases; k++)
         before += sweep_case_state(st, k) == CASE_DONE;
@@ -1151,8 +1170,8 @@ static int capture(char *const argv[], char *buf, size_t n, gs_err *e)
 int sweep_submit_slurm(const sweep_study *st, const char *exe, int jobs, sweep_tally *t, gs_err *e)
 {
     memset(t, 0, sizeof *t);
-    if (!on_path("sbatch"))
-        return gs_fail(e, "sweep: engine=slurm needs Slurm's sbatch ('sbatch' is not on PATH)");
+    if (sweep_engine_check(2, e) != GS_OK)
+        return GS_ERR;
     /* the array: the cases not done, as ranges */
     text arr = {0};
     long first = 0, prev = 0, todo = 0;
@@ -1282,6 +1301,16 @@ void sweep_table_free(sweep_table *t)
     free(t->cell);
     free(t->col);
     memset(t, 0, sizeof *t);
+}
+
+double sweep_table_number(const sweep_table *t, long row, int col)
+{
+    if (row < 0 || row >= t->nrows || col < 0 || col >= t->ncols)
+        return NAN;
+    const char *s = t->cell[row][col];
+    char *end;
+    double v = s[0] ? strtod(s, &end) : NAN;
+    return s[0] && !*end ? v : NAN;
 }
 
 int sweep_table_column(const sweep_table *t, const char *name)

@@ -129,6 +129,15 @@ typedef struct sweep_hooks {
     void *arg;
 } sweep_hooks;
 
+/* Is the engine's program there?  local: always; parallel: `parallel` on
+ * PATH; slurm: `sbatch`.  Asked before a study is written. */
+int sweep_engine_check(int engine, gs_err *e);   /* 0 local, 1 parallel, 2 slurm */
+
+/* DIR/jobs.txt for program exe: one sh line per case, paths quoted.
+ * Written with the study, and again before GNU Parallel reads it (so it
+ * names the program that runs it now). */
+int sweep_write_jobs(const sweep_study *st, const char *exe, gs_err *e);
+
 /* A pool of `jobs` gearscope processes (exe --case DIR N) over the cases
  * not done.  A case killed by a signal gets an error saying so.  Stops
  * (terminating the cases running) when *interrupt is set. */
@@ -137,7 +146,7 @@ int sweep_run_local(const sweep_study *st, const char *exe, int jobs, const swee
 
 /* GNU Parallel on jobs.txt: parallel --joblog DIR/parallel.log
  * --resume-failed -j jobs.  Its failed jobs are failed cases, not an error. */
-int sweep_run_parallel(const sweep_study *st, int jobs, sweep_tally *t, gs_err *e);
+int sweep_run_parallel(const sweep_study *st, const char *exe, int jobs, sweep_tally *t, gs_err *e);
 
 /* Write DIR/sweep.sbatch and submit the cases not done as one job array
  * (sbatch --array=LIST%jobs); the job id goes to DIR/slurm.job and t->jobid. */
@@ -163,6 +172,14 @@ typedef struct sweep_table {
 int sweep_table_read(const sweep_study *st, sweep_table *t, gs_err *e);
 void sweep_table_free(sweep_table *t);
 int sweep_table_column(const sweep_table *t, const char *name);   /* index, -1 */
+/* A cell as a number: NAN when empty (a failed case, an indicator not
+ * computed) or not a number (a label). */
+double sweep_table_number(const sweep_table *t, long row, int col);
+
+/* Running cases for another operation (issue 15's fit): fill a
+ * sweep_study (dir, axes, do_cmds, indicators), sweep_study_write it for
+ * the session's parameters, sweep_run_local it on N processes, and
+ * sweep_table_read the features, one row per case in case order. */
 
 /* sweep collect: DIR/results.csv (the table, identical whatever the
  * engine) and DIR/timings.csv (each case's wall time). */

@@ -55,6 +55,21 @@ void test_sweep(void)
     sweep_axis_parse(P_SIGNAL, "ay1,ay2", &a, &e);
     check_str(e.msg, "sweep: 'signal' is not a numeric parameter: a sweep varies numbers (LO:HI:N or A,B,C)",
               "a text parameter refused");
+    /* a path with a line break would be two lines of the job list */
+    sweep_study st;
+    memset(&st, 0, sizeof st);
+    snprintf(st.dir, sizeof st.dir, "/tmp/two\nlines");
+    snprintf(st.do_cmds, sizeof st.do_cmds, "run");
+    st.naxes = 1;
+    sweep_axis_parse(P_ECC, "0,1um", &st.axis[0], &e);
+    gs_params p;
+    params_defaults(&p);
+    int existing;
+    check_int(sweep_study_write(&p, &st, "/usr/bin/gearscope", 1, &existing, &e), GS_ERR,
+              "a study path with a line break is refused");
+    check_str(e.msg, "sweep: the study's path and the program's must not hold a line break (the job list is a line "
+              "per case)", "its message");
+    sweep_study_free(&st);
     sweep_axis_parse(P_Z1, "20:21:3", &a, &e);
     check_str(e.msg, "sweep: z1 is a whole number, and z1=20:21:3 gives 20.5", "a whole-number parameter's steps");
 }
