@@ -1,6 +1,9 @@
-/* sweep.c - parameter studies on local cores, GNU Parallel or Slurm (sweep.h). */
+/* sweep.c - parameter studies (sweep.h): the axes, the study directory, one
+ * case's start, result and error.  The engines are in sweep_engine.c, the
+ * table in sweep_table.c. */
 #define _GNU_SOURCE
 #include "sweep.h"
+#include "sweep_int.h"
 #include "session_ops.h"
 #include "strutil.h"
 #include "view_ops.h"
@@ -12,17 +15,13 @@
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-
-extern char **environ;
 
 const char *const sweep_state_names[] = {"pending", "done", "failed", "running", "interrupted"};
 
@@ -46,21 +45,15 @@ int sh_quote(const char *s, char *out, size_t n)
     return GS_OK;
 }
 
-static double now_s(void)
+double sweep_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void nap(long ms)
-{
-    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
-    nanosleep(&ts, NULL);
-}
-
 /* A whole file into a malloc'd string (at most max bytes), NULL when it cannot be read. */
-static char *slurp(const char *path, size_t max, size_t *len)
+char *sweep_slurp(const char *path, size_t max, size_t *len)
 {
     int fd = open(path, O_RDONLY | O_NONBLOCK);
     if (fd < 0)
@@ -113,15 +106,7 @@ static char *slurp_proc(const char *path)
     return buf;
 }
 
-/* A growing text in memory. */
-typedef struct text {
-    char *s;
-    size_t len, cap;
-    int failed;
-} text;
-
-static void tprintf(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void tprintf(text *t, const char *fmt, ...)
+void sweep_printf(sweep_text *t, const char *fmt, ...)
 {
     if (t->failed)
         return;
@@ -152,7 +137,7 @@ static void tprintf(text *t, const char *fmt, ...)
     }
 }
 
-static int text_commit(text *t, const char *path, gs_err *e)
+int sweep_text_commit(sweep_text *t, const char *path, gs_err *e)
 {
     if (t->failed) {
         free(t->s);
@@ -165,63 +150,16 @@ static int text_commit(text *t, const char *path, gs_err *e)
 }
 
 /* A CSV cell: as is, or in double quotes when it holds a comma, a quote or a line end. */
-static void csv_cell(text *t, const char *v)
+void sweep_csv_cell(sweep_text *t, const char *v)
 {
     if (!strpbrk(v, ",\"\n\r")) {
-        tprintf(t, "%s", v);
+        sweep_printf(t, "%s", v);
         return;
     }
-    tprintf(t, "\"");
+    sweep_printf(t, "\"");
     for (; *v; v++)
-        tprintf(t, *v == '"' ? "\"\"" : "%c", *v);
-    tprintf(t, "\"");
-}
-
-/* Split one CSV line into at most max cells (malloc'd); returns the count, -1 on error. */
-static int csv_split(const char *line, char **cells, int max)
-{
-    int n = 0;
-    const char *p = line;
-    for (;;) {
-        if (n == max)
-            return -1;
-        text c = {0};
-        tprintf(&c, "%s", "");
-        if (*p == '"') {
-            p++;
-            for (;;) {
-                if (!*p) {
-                    free(c.s);
-                    return -1;
-                }
-                if (*p == '"' && p[1] == '"') {
-                    tprintf(&c, "\"");
-                    p += 2;
-                } else if (*p == '"') {
-                    p++;
-                    break;
-                } else {
-                    tprintf(&c, "%c", *p++);
-                }
-            }
-        } else {
-            while (*p && *p != ',')
-                tprintf(&c, "%c", *p++);
-        }
-        if (c.failed) {
-            free(c.s);
-            return -1;
-        }
-        cells[n++] = c.s;
-        if (*p == ',') {
-            p++;
-            continue;
-        }
-        if (*p) {
-            return -1;
-        }
-        return n;
-    }
+        sweep_printf(t, *v == '"' ? "\"\"" : "%c", *v);
+    sweep_printf(t, "\"");
 }
 
 /* ---- axes ------------------------------------------------------------------------ */
@@ -356,7 +294,7 @@ void sweep_study_free(sweep_study *st)
 }
 
 /* The value index of axis a in case k (1-based; the first axis varies slowest). */
-static int case_index(const sweep_study *st, long k, int a)
+int sweep_case_index(const sweep_study *st, long k, int a)
 {
     long r = k - 1;
     for (int i = st->naxes - 1; i > a; i--)
@@ -374,18 +312,18 @@ static double display_factor(param_id id)
     return f;
 }
 
-static void axis_header(text *t, param_id id)
+void sweep_axis_header(sweep_text *t, param_id id)
 {
     const param_def *d = param_def_of(id);
     if (d->unit[0])
-        tprintf(t, "%s [%s]", d->name, d->unit);
+        sweep_printf(t, "%s [%s]", d->name, d->unit);
     else
-        tprintf(t, "%s", d->name);
+        sweep_printf(t, "%s", d->name);
 }
 
-static void axis_value(text *t, param_id id, double si)
+void sweep_axis_value(sweep_text *t, param_id id, double si)
 {
-    tprintf(t, "%.9g", si / display_factor(id));
+    sweep_printf(t, "%.9g", si / display_factor(id));
 }
 
 int sweep_case_params(const sweep_study *st, long k, const gs_params *base, gs_params *out, gs_err *e)
@@ -393,7 +331,7 @@ int sweep_case_params(const sweep_study *st, long k, const gs_params *base, gs_p
     gs_params p = *base;
     for (int a = 0; a < st->naxes; a++) {
         param_id id = st->axis[a].id;
-        p.v[id].num = st->axis[a].si[case_index(st, k, a)];
+        p.v[id].num = st->axis[a].si[sweep_case_index(st, k, a)];
         p.v[id].off = 0;
     }
     gs_err pe;
@@ -405,16 +343,16 @@ int sweep_case_params(const sweep_study *st, long k, const gs_params *base, gs_p
 
 /* ---- the study file ------------------------------------------------------------ */
 
-static void study_text(const sweep_study *st, text *t)
+static void study_text(const sweep_study *st, sweep_text *t)
 {
-    tprintf(t, "%s\nversion 1\ncases %ld\n", SWEEP_STUDY_MAGIC, st->ncases);
+    sweep_printf(t, "%s\nversion 1\ncases %ld\n", SWEEP_STUDY_MAGIC, st->ncases);
     for (int a = 0; a < st->naxes; a++) {
-        tprintf(t, "axis %s %d", param_def_of(st->axis[a].id)->name, st->axis[a].n);
+        sweep_printf(t, "axis %s %d", param_def_of(st->axis[a].id)->name, st->axis[a].n);
         for (int i = 0; i < st->axis[a].n; i++)
-            tprintf(t, " %.17g", st->axis[a].si[i]);
-        tprintf(t, "\n");
+            sweep_printf(t, " %.17g", st->axis[a].si[i]);
+        sweep_printf(t, "\n");
     }
-    tprintf(t, "indicators %s\ndo %s\n# end of study\n", st->indicators, st->do_cmds);
+    sweep_printf(t, "indicators %s\ndo %s\n# end of study\n", st->indicators, st->do_cmds);
 }
 
 void sweep_case_path(const sweep_study *st, long k, const char *file, char *buf, size_t n)
@@ -454,11 +392,11 @@ int sweep_write_jobs(const sweep_study *st, const char *exe, gs_err *e)
     char qexe[2 * PATH_MAX + 8], qdir[2 * PATH_MAX + 8], path[PATH_MAX + 32];
     if (sh_quote(exe, qexe, sizeof qexe) != GS_OK || sh_quote(st->dir, qdir, sizeof qdir) != GS_OK)
         return gs_fail(e, "sweep: the program's or the study's path is too long");
-    text jobs = {0};
+    sweep_text jobs = {0};
     for (long k = 1; k <= st->ncases; k++)
-        tprintf(&jobs, "%s --case %s %ld\n", qexe, qdir, k);
+        sweep_printf(&jobs, "%s --case %s %ld\n", qexe, qdir, k);
     snprintf(path, sizeof path, "%s/jobs.txt", st->dir);
-    return text_commit(&jobs, path, e);
+    return sweep_text_commit(&jobs, path, e);
 }
 
 int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, int jobs, int *existing,
@@ -502,14 +440,14 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
         if (!S_ISDIR(sb.st_mode))
             return gs_fail(e, "sweep: '%s' exists and is not a directory", st->dir);
         snprintf(path, sizeof path, "%s/study", st->dir);
-        text want = {0};
+        sweep_text want = {0};
         char abs[PATH_MAX];
         if (!realpath(st->dir, abs))
             return gs_fail(e, "sweep: '%s': %s", st->dir, strerror(errno));
         str_copy(st->dir, abs, sizeof st->dir);
         snprintf(path, sizeof path, "%s/study", st->dir);
         size_t len;
-        char *have = slurp(path, 1 << 24, &len);
+        char *have = sweep_slurp(path, 1 << 24, &len);
         if (have) {
             study_text(st, &want);
             int same = !want.failed && len == want.len && !memcmp(have, want.s, len);
@@ -542,13 +480,13 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
     snprintf(path, sizeof path, "%s/cases", st->dir);
     if (make_dir(path, e) != GS_OK)
         return GS_ERR;
-    text man = {0}, dof = {0};
-    tprintf(&man, "%s%s sweep manifest\n# do: %s\ncase", CSV_MAGIC, GS_VERSION, st->do_cmds);
+    sweep_text man = {0}, dof = {0};
+    sweep_printf(&man, "%s%s sweep manifest\n# do: %s\ncase", CSV_MAGIC, GS_VERSION, st->do_cmds);
     for (int a = 0; a < st->naxes; a++) {
-        tprintf(&man, ",");
-        axis_header(&man, st->axis[a].id);
+        sweep_printf(&man, ",");
+        sweep_axis_header(&man, st->axis[a].id);
     }
-    tprintf(&man, "\n");
+    sweep_printf(&man, "\n");
     for (long k = 1; k <= st->ncases; k++) {
         gs_params p;
         if (sweep_case_params(st, k, base, &p, e) != GS_OK)
@@ -559,26 +497,26 @@ int sweep_study_write(const gs_params *base, sweep_study *st, const char *exe, i
         sweep_case_path(st, k, "session.gss", path, sizeof path);
         if (session_save(&p, path, 0, e) != GS_OK)
             goto fail;
-        tprintf(&man, "%ld", k);
+        sweep_printf(&man, "%ld", k);
         for (int a = 0; a < st->naxes; a++) {
-            tprintf(&man, ",");
-            axis_value(&man, st->axis[a].id, st->axis[a].si[case_index(st, k, a)]);
+            sweep_printf(&man, ",");
+            sweep_axis_value(&man, st->axis[a].id, st->axis[a].si[sweep_case_index(st, k, a)]);
         }
-        tprintf(&man, "\n");
+        sweep_printf(&man, "\n");
     }
-    tprintf(&dof, "# gearscope sweep: the commands every case runs (do=)\n%s\n", st->do_cmds);
+    sweep_printf(&dof, "# gearscope sweep: the commands every case runs (do=)\n%s\n", st->do_cmds);
     snprintf(path, sizeof path, "%s/manifest.csv", st->dir);
-    if (text_commit(&man, path, e) != GS_OK)
+    if (sweep_text_commit(&man, path, e) != GS_OK)
         goto fail;
     if (sweep_write_jobs(st, exe, e) != GS_OK)
         goto fail;
     snprintf(path, sizeof path, "%s/do.gsc", st->dir);
-    if (text_commit(&dof, path, e) != GS_OK)
+    if (sweep_text_commit(&dof, path, e) != GS_OK)
         goto fail;
-    text stt = {0};
+    sweep_text stt = {0};
     study_text(st, &stt);
     snprintf(path, sizeof path, "%s/study", st->dir);
-    return text_commit(&stt, path, e);
+    return sweep_text_commit(&stt, path, e);
 fail:
     free(man.s);
     free(dof.s);
@@ -593,7 +531,7 @@ int sweep_study_open(const char *dir, sweep_study *st, gs_err *e)
         return gs_fail(e, "sweep: '%s': %s", dir, strerror(errno));
     str_copy(st->dir, abs, sizeof st->dir);
     snprintf(path, sizeof path, "%s/study", st->dir);
-    char *s = slurp(path, 1 << 24, NULL);
+    char *s = sweep_slurp(path, 1 << 24, NULL);
     if (!s)
         return gs_fail(e, "sweep: '%s' holds no study (no readable study file)", dir);
     int ok = 0;
@@ -664,7 +602,7 @@ static int case_done(const sweep_study *st, long k)
     char path[PATH_MAX + 64];
     sweep_case_path(st, k, "features.csv", path, sizeof path);
     size_t len;
-    char *s = slurp(path, 1 << 24, &len);
+    char *s = sweep_slurp(path, 1 << 24, &len);
     if (!s)
         return 0;
     size_t m = strlen(SWEEP_CASE_END "\n");
@@ -683,7 +621,7 @@ int sweep_case_attempts(const sweep_study *st, long k)
 {
     char path[PATH_MAX + 64];
     sweep_case_path(st, k, "attempts", path, sizeof path);
-    char *s = slurp(path, 1 << 24, NULL);
+    char *s = sweep_slurp(path, 1 << 24, NULL);
     if (!s)
         return 0;
     int n = 0;
@@ -698,7 +636,7 @@ static long last_start(const sweep_study *st, long k, char *host, size_t n)
 {
     char path[PATH_MAX + 64];
     sweep_case_path(st, k, "attempts", path, sizeof path);
-    char *s = slurp(path, 1 << 24, NULL);
+    char *s = sweep_slurp(path, 1 << 24, NULL);
     if (!s)
         return 0;
     long pid = 0;
@@ -807,9 +745,9 @@ int sweep_case_fail(const sweep_study *st, long k, const char *msg, gs_err *e)
 {
     char path[PATH_MAX + 64];
     sweep_case_path(st, k, "error.txt", path, sizeof path);
-    text t = {0};
-    tprintf(&t, "%s%s", msg, msg[0] && msg[strlen(msg) - 1] == '\n' ? "" : "\n");
-    return text_commit(&t, path, e);
+    sweep_text t = {0};
+    sweep_printf(&t, "%s%s", msg, msg[0] && msg[strlen(msg) - 1] == '\n' ? "" : "\n");
+    return sweep_text_commit(&t, path, e);
 }
 
 void sweep_case_error(const sweep_study *st, long k, char *buf, size_t n)
@@ -817,7 +755,7 @@ void sweep_case_error(const sweep_study *st, long k, char *buf, size_t n)
     char path[PATH_MAX + 64];
     buf[0] = '\0';
     sweep_case_path(st, k, "error.txt", path, sizeof path);
-    char *s = slurp(path, 1 << 20, NULL);
+    char *s = sweep_slurp(path, 1 << 20, NULL);
     if (!s)
         return;
     char *nl = strchr(s, '\n');
@@ -845,18 +783,18 @@ int sweep_case_finish(gs_session *s, const sweep_study *st, long k, double wall,
     const signal_set *run = session_last_run(s);
     if (run && run->partial)
         return gs_fail(e, "sweep: case %ld: the run was interrupted (partial): not done", k);
-    text h = {0}, v = {0};
+    sweep_text h = {0}, v = {0};
     /* the swept parameters, as the case's session has them */
     for (int a = 0; a < st->naxes; a++) {
-        tprintf(&h, a ? "," : "");
-        axis_header(&h, st->axis[a].id);
-        tprintf(&v, a ? "," : "");
-        axis_value(&v, st->axis[a].id, params_num(&s->params, st->axis[a].id));
+        sweep_printf(&h, a ? "," : "");
+        sweep_axis_header(&h, st->axis[a].id);
+        sweep_printf(&v, a ? "," : "");
+        sweep_axis_value(&v, st->axis[a].id, params_num(&s->params, st->axis[a].id));
     }
     /* the run's summary */
     if (run) {
-        tprintf(&h, ",samples,solver,contact1 [%%],contact2 [%%]");
-        tprintf(&v, ",%zu,%s,%.9g,%.9g", run->n, run->solver, 100 * run->contact_loss[0],
+        sweep_printf(&h, ",samples,solver,contact1 [%%],contact2 [%%]");
+        sweep_printf(&v, ",%zu,%s,%.9g,%.9g", run->n, run->solver, 100 * run->contact_loss[0],
                 100 * run->contact_loss[1]);
     }
     /* the indicators of the signals asked */
@@ -882,21 +820,22 @@ int sweep_case_finish(gs_session *s, const sweep_study *st, long k, double wall,
             for (int r = 0; r < INDICATOR_ROWS; r++) {
                 const char *iname = indicator_names[r];
                 if (!strcmp(iname, "rms") || !strcmp(iname, "peak"))
-                    tprintf(&h, ",%s %s [%s]", it.name[c], iname, unit);
+                    sweep_printf(&h, ",%s %s [%s]", it.name[c], iname, unit);
                 else if (!strcmp(iname, "iso_velocity"))
-                    tprintf(&h, ",%s %s [mm/s]", it.name[c], iname);
+                    sweep_printf(&h, ",%s %s [mm/s]", it.name[c], iname);
                 else
-                    tprintf(&h, ",%s %s", it.name[c], iname);
+                    sweep_printf(&h, ",%s %s", it.name[c], iname);
                 if (isnan(it.v[c][r]))
-                    tprintf(&v, ",");
+                    sweep_printf(&v, ",");
                 else
-                    tprintf(&v, ",%.9g", it.v[c][r]);
+                    sweep_printf(&v, ",%.9g", it.v[c][r]);
             }
         }
     }
-    /* the labelled peaks of the last peaks view, strongest first */
+    /* the labelled peaks of the last peaks view, strongest first (when it
+     * is of the signals as they are: not of an earlier run) */
     const analysis_views *av = &s->views;
-    if (av->peaks_m.valid && av->npeaks) {
+    if (av->peaks_m.valid && av->npeaks && view_current(s, &av->peaks_m)) {
         const spectrum *sp = av->peaks_kind == SPECTRAL_ORDERSPECTRUM ? &av->orderspec
                              : av->peaks_kind == SPECTRAL_ENVELOPE    ? &av->env
                              : av->peaks_kind == SPECTRAL_CEPSTRUM    ? &av->cep
@@ -909,14 +848,14 @@ int sweep_case_finish(gs_session *s, const sweep_study *st, long k, double wall,
         peak_unit(vu, sizeof vu, av->peaks_m.unit, sp->opts.scale, av->peaks_m.db);
         for (size_t i = 0; i < av->npeaks; i++) {
             const spectral_peak *pk = &av->peaks[i];
-            tprintf(&h, ",peak%zu [%s],peak%zu [%s],peak%zu label", i + 1, xu, i + 1, vu, i + 1);
-            tprintf(&v, ",%.9g,%.9g,", pk->freq, pk->value);
-            csv_cell(&v, pk->label);
+            sweep_printf(&h, ",peak%zu [%s],peak%zu [%s],peak%zu label", i + 1, xu, i + 1, vu, i + 1);
+            sweep_printf(&v, ",%.9g,%.9g,", pk->freq, pk->value);
+            sweep_csv_cell(&v, pk->label);
         }
     }
     char path[PATH_MAX + 64];
-    text f = {0};
-    tprintf(&f, "# gearscope %s sweep case %ld\n%s\n%s\n%s\n", GS_VERSION, k, h.s ? h.s : "", v.s ? v.s : "",
+    sweep_text f = {0};
+    sweep_printf(&f, "# gearscope %s sweep case %ld\n%s\n%s\n%s\n", GS_VERSION, k, h.s ? h.s : "", v.s ? v.s : "",
             SWEEP_CASE_END);
     int bad = h.failed || v.failed;
     free(h.s);
@@ -926,578 +865,17 @@ int sweep_case_finish(gs_session *s, const sweep_study *st, long k, double wall,
         return gs_fail(e, "sweep: out of memory");
     }
     sweep_case_path(st, k, "time", path, sizeof path);
-    text tm = {0};
-    tprintf(&tm, "%.6f\n", wall);
-    if (text_commit(&tm, path, e) != GS_OK) {
+    sweep_text tm = {0};
+    sweep_printf(&tm, "%.6f\n", wall);
+    if (sweep_text_commit(&tm, path, e) != GS_OK) {
         free(f.s);
         return GS_ERR;
     }
     sweep_case_path(st, k, "features.csv", path, sizeof path);
-    if (text_commit(&f, path, e) != GS_OK)
+    if (sweep_text_commit(&f, path, e) != GS_OK)
         return GS_ERR;
     sweep_case_path(st, k, "error.txt", path, sizeof path);
     unlink(path);
     return GS_OK;
 }
 
-/* ---- engines ------------------------------------------------------------------- */
-
-static void tally_files(const sweep_study *st, sweep_tally *t)
-{
-    t->total = st->ncases;
-    t->done = t->failed = t->running = t->interrupted = t->pending = 0;
-    for (long k = 1; k <= st->ncases; k++) {
-        switch (sweep_case_state(st, k)) {
-        case CASE_DONE: t->done++; break;
-        case CASE_FAILED: t->failed++; break;
-        case CASE_RUNNING: t->running++; break;
-        case CASE_INTERRUPTED: t->interrupted++; break;
-        default: t->pending++; break;
-        }
-    }
-}
-
-/* Spawn argv with stdin, stdout and stderr on /dev/null, or stdout on
- * out_fd when it is >= 0. */
-static int spawn(char *const argv[], int out_fd, pid_t *pid, gs_err *e)
-{
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    if (out_fd >= 0)
-        posix_spawn_file_actions_adddup2(&fa, out_fd, 1);
-    else
-        posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    int rc = posix_spawnp(pid, argv[0], &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0)
-        return gs_fail(e, "sweep: cannot start '%s': %s", argv[0], strerror(rc));
-    return GS_OK;
-}
-
-/* Is the program on PATH? */
-static int on_path(const char *prog)
-{
-    const char *path = getenv("PATH");
-    if (!path)
-        path = "/usr/bin:/bin";
-    char buf[PATH_MAX];
-    for (const char *p = path; *p;) {
-        const char *c = strchr(p, ':');
-        size_t len = c ? (size_t)(c - p) : strlen(p);
-        snprintf(buf, sizeof buf, "%.*s/%s", (int)len, p, prog);
-        if (access(buf, X_OK) == 0)
-            return 1;
-        p += len + (c ? 1 : 0);
-        if (!c)
-            break;
-    }
-    return 0;
-}
-
-int sweep_run_local(const sweep_study *st, const char *exe, int jobs, const sweep_hooks *h, sweep_tally *t,
-                    gs_err *e)
-{
-    memset(t, 0, sizeof *t);
-    double start = now_s();
-    if (jobs < 1)
-        jobs = 1;
-    pid_t *pids = calloc((size_t)jobs, sizeof *pids);
-    long *which = calloc((size_t)jobs, sizeof *which);
-    if (!pids || !which) {
-        free(pids);
-        free(which);
-        return gs_fail(e, "sweep: out of memory");
-    }
-    int rc = GS_OK, running = 0;
-    long next = 1;
-    double last_progress = 0;
-    for (;;) {
-        int stop = h && h->interrupt && *h->interrupt;
-        /* fill the pool */
-        while (!stop && rc == GS_OK && running < jobs && next <= st->ncases) {
-            long k = next++;
-            sweep_state s = sweep_case_state(st, k);
-            if (s == CASE_DONE) {
-                t->skipped++;
-                continue;
-            }
-            if (s == CASE_RUNNING)
-                continue;       /* another engine has it */
-            char num[32];
-            snprintf(num, sizeof num, "%ld", k);
-            char *argv[] = {(char *)exe, "--case", (char *)st->dir, num, NULL};
-            int slot = 0;
-            while (pids[slot])
-                slot++;
-            if (spawn(argv, -1, &pids[slot], e) != GS_OK) {
-                rc = GS_ERR;
-                break;
-            }
-            which[slot] = k;
-            running++;
-            t->ran++;
-        }
-        if (running == 0)
-            break;
-        if (stop)
-            for (int i = 0; i < jobs; i++)
-                if (pids[i])
-                    kill(pids[i], SIGTERM);
-        /* reap what ended */
-        int reaped = 0;
-        for (int i = 0; i < jobs; i++) {
-            if (!pids[i])
-                continue;
-            int status;
-            pid_t r = waitpid(pids[i], &status, WNOHANG);
-            if (r == pids[i] || (r < 0 && errno == ECHILD)) {
-                if (r == pids[i] && WIFSIGNALED(status) && !stop) {
-                    char msg[128];
-                    gs_err fe;
-                    snprintf(msg, sizeof msg, "case %ld: killed by signal %d", which[i], WTERMSIG(status));
-                    if (sweep_case_state(st, which[i]) != CASE_DONE)
-                        sweep_case_fail(st, which[i], msg, &fe);
-                }
-                pids[i] = 0;
-                running--;
-                reaped = 1;
-            }
-        }
-        if (h && h->progress && now_s() - last_progress > 0.2) {
-            tally_files(st, t);
-            t->wall = now_s() - start;
-            h->progress(h->arg, t);
-            last_progress = now_s();
-        }
-        if (!reaped)
-            nap(20);
-    }
-    free(pids);
-    free(which);
-    long ran = t->ran, skipped = t->skipped;
-    tally_files(st, t);
-    t->ran = ran;
-    t->skipped = skipped;
-    t->wall = now_s() - start;
-    if (rc == GS_OK && h && h->interrupt && *h->interrupt)
-        return gs_fail(e, "sweep: interrupted: %ld of %ld cases done; sweep run resumes it", t->done, t->total);
-    return rc;
-}
-
-int sweep_engine_check(int engine, gs_err *e)
-{
-    if (engine == 1 && !on_path("parallel"))
-        return gs_fail(e, "sweep: engine=parallel needs GNU Parallel ('parallel' is not on PATH)");
-    if (engine == 2 && !on_path("sbatch"))
-        return gs_fail(e, "sweep: engine=slurm needs Slurm's sbatch ('sbatch' is not on PATH)");
-    return GS_OK;
-}
-
-int sweep_run_parallel(const sweep_study *st, const char *exe, int jobs, sweep_tally *t, gs_err *e)
-{
-    memset(t, 0, sizeof *t);
-    double start = now_s();
-    if (sweep_engine_check(1, e) != GS_OK || sweep_write_jobs(st, exe, e) != GS_OK)
-        return GS_ERR;
-    long before = 0;
-    for (long k = 1; k <= st->ncases; k++)
-        before += sweep_case_state(st, k) == CASE_DONE;
-    char joblog[PATH_MAX + 32], list[PATH_MAX + 32], j[32];
-    snprintf(joblog, sizeof joblog, "%s/parallel.log", st->dir);
-    snprintf(list, sizeof list, "%s/jobs.txt", st->dir);
-    snprintf(j, sizeof j, "%d", jobs < 1 ? 1 : jobs);
-    char *argv[] = {"parallel", "--will-cite", "--joblog", joblog, "--resume-failed", "-j", j, "::::", list, NULL};
-    pid_t pid;
-    if (spawn(argv, -1, &pid, e) != GS_OK)
-        return GS_ERR;
-    int status;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return gs_fail(e, "sweep: waiting for parallel: %s", strerror(errno));
-    tally_files(st, t);
-    t->skipped = before;
-    t->ran = st->ncases - before;
-    t->wall = now_s() - start;
-    /* parallel exits with the count of failed jobs (up to 100), 101 and
-     * above for its own errors */
-    if (WIFSIGNALED(status))
-        return gs_fail(e, "sweep: parallel was killed by signal %d", WTERMSIG(status));
-    if (WEXITSTATUS(status) > 100)
-        return gs_fail(e, "sweep: parallel failed (status %d)", WEXITSTATUS(status));
-    return GS_OK;
-}
-
-/* Run argv, its standard output into buf; GS_ERR unless it exits 0. */
-static int capture(char *const argv[], char *buf, size_t n, gs_err *e)
-{
-    int fds[2];
-    if (pipe(fds) != 0)
-        return gs_fail(e, "sweep: pipe: %s", strerror(errno));
-    pid_t pid;
-    if (spawn(argv, fds[1], &pid, e) != GS_OK) {
-        close(fds[0]);
-        close(fds[1]);
-        return GS_ERR;
-    }
-    close(fds[1]);
-    size_t got = 0;
-    for (;;) {
-        char tmp[4096];
-        ssize_t r = read(fds[0], tmp, sizeof tmp);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            break;
-        size_t c = (size_t)r;
-        if (got + c >= n)
-            c = got < n - 1 ? n - 1 - got : 0;
-        memcpy(buf + got, tmp, c);
-        got += c;
-    }
-    buf[got] = '\0';
-    close(fds[0]);
-    int status;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return gs_fail(e, "sweep: waiting for %s: %s", argv[0], strerror(errno));
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return gs_fail(e, "sweep: %s failed (status %d)", argv[0], WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-    return GS_OK;
-}
-
-int sweep_submit_slurm(const sweep_study *st, const char *exe, int jobs, sweep_tally *t, gs_err *e)
-{
-    memset(t, 0, sizeof *t);
-    if (sweep_engine_check(2, e) != GS_OK)
-        return GS_ERR;
-    /* the array: the cases not done, as ranges */
-    text arr = {0};
-    long first = 0, prev = 0, todo = 0;
-    for (long k = 1; k <= st->ncases + 1; k++) {
-        int want = k <= st->ncases && sweep_case_state(st, k) != CASE_DONE && sweep_case_state(st, k) != CASE_RUNNING;
-        if (k <= st->ncases)
-            t->skipped += !want;
-        if (want) {
-            todo++;
-            if (!first)
-                first = k;
-            prev = k;
-            continue;
-        }
-        if (first) {
-            tprintf(&arr, "%s%ld", arr.len ? "," : "", first);
-            if (prev > first)
-                tprintf(&arr, "-%ld", prev);
-            first = 0;
-        }
-    }
-    if (!todo) {
-        free(arr.s);
-        tally_files(st, t);
-        return GS_OK;
-    }
-    tprintf(&arr, "%%%d", jobs < 1 ? 1 : jobs);
-    char qexe[2 * PATH_MAX + 8], qdir[2 * PATH_MAX + 8], path[PATH_MAX + 32];
-    if (sh_quote(exe, qexe, sizeof qexe) != GS_OK || sh_quote(st->dir, qdir, sizeof qdir) != GS_OK) {
-        free(arr.s);
-        return gs_fail(e, "sweep: the program's or the study's path is too long");
-    }
-    text sc = {0};
-    tprintf(&sc, "#!/bin/sh\n# gearscope sweep: one array task per case (written by gearscope; every path quoted)\n"
-            "exec %s --case %s \"$SLURM_ARRAY_TASK_ID\"\n", qexe, qdir);
-    snprintf(path, sizeof path, "%s/sweep.sbatch", st->dir);
-    if (text_commit(&sc, path, e) != GS_OK) {
-        free(arr.s);
-        return GS_ERR;
-    }
-    char array[8192], chdir_opt[PATH_MAX + 16], cwd[PATH_MAX];
-    snprintf(array, sizeof array, "--array=%s", arr.s ? arr.s : "");
-    free(arr.s);
-    if (!getcwd(cwd, sizeof cwd))
-        str_copy(cwd, st->dir, sizeof cwd);
-    snprintf(chdir_opt, sizeof chdir_opt, "--chdir=%s", cwd);
-    char *argv[] = {"sbatch", "--parsable", "--job-name=gearscope-sweep", "--output=/dev/null", chdir_opt, array,
-                    path, NULL};
-    char out[256];
-    if (capture(argv, out, sizeof out, e) != GS_OK)
-        return GS_ERR;
-    char *semi = strpbrk(out, ";\n");
-    if (semi)
-        *semi = '\0';
-    if (!out[0] || strspn(out, "0123456789") != strlen(out))
-        return gs_fail(e, "sweep: sbatch gave no job id (it said '%s')", out);
-    str_copy(t->jobid, out, sizeof t->jobid);
-    snprintf(path, sizeof path, "%s/slurm.job", st->dir);
-    text jt = {0};
-    tprintf(&jt, "%s\n", out);
-    if (text_commit(&jt, path, e) != GS_OK)
-        return GS_ERR;
-    tally_files(st, t);
-    t->ran = todo;
-    return GS_OK;
-}
-
-int sweep_status(const sweep_study *st, sweep_tally *t, gs_err *e)
-{
-    memset(t, 0, sizeof *t);
-    char path[PATH_MAX + 32];
-    snprintf(path, sizeof path, "%s/slurm.job", st->dir);
-    char *job = slurp(path, 256, NULL);
-    char *queued = NULL;
-    size_t qn = 0;
-    if (job) {
-        job[strcspn(job, "\n")] = '\0';
-        str_copy(t->jobid, job, sizeof t->jobid);
-        char jopt[128];
-        snprintf(jopt, sizeof jopt, "--jobs=%s", job);
-        char *argv[] = {"squeue", "--noheader", "--array", jopt, "--format=%K %t", NULL};
-        char out[1 << 16];
-        if (on_path("squeue") && capture(argv, out, sizeof out, e) == GS_OK) {
-            /* "K ST" a line: case K queued (PD) or running (R, CG...) */
-            qn = (size_t)st->ncases + 1;
-            queued = calloc(qn, 1);
-            char *save = NULL;
-            for (char *l = strtok_r(out, "\n", &save); queued && l; l = strtok_r(NULL, "\n", &save)) {
-                long k;
-                char s[8];
-                if (sscanf(l, "%ld %7s", &k, s) == 2 && k >= 1 && k <= st->ncases)
-                    queued[k] = strcmp(s, "PD") ? 'R' : 'P';
-            }
-        }
-        free(job);
-    }
-    t->total = st->ncases;
-    for (long k = 1; k <= st->ncases; k++) {
-        sweep_state s = sweep_case_state(st, k);
-        if (queued && queued[k] && s != CASE_DONE && s != CASE_FAILED)
-            s = queued[k] == 'R' ? CASE_RUNNING : CASE_PENDING;
-        else if (job && s == CASE_RUNNING)
-            s = CASE_INTERRUPTED;   /* a task on another host, no longer queued */
-        switch (s) {
-        case CASE_DONE: t->done++; break;
-        case CASE_FAILED: t->failed++; break;
-        case CASE_RUNNING: t->running++; break;
-        case CASE_INTERRUPTED: t->interrupted++; break;
-        default: t->pending++; break;
-        }
-    }
-    free(queued);
-    return GS_OK;
-}
-
-/* ---- the table ------------------------------------------------------------------- */
-
-void sweep_table_free(sweep_table *t)
-{
-    for (long r = 0; r < t->nrows; r++) {
-        for (int c = 0; c < t->ncols; c++)
-            free(t->cell[r] ? t->cell[r][c] : NULL);
-        free(t->cell[r]);
-    }
-    for (int c = 0; c < t->ncols; c++)
-        free(t->col[c]);
-    free(t->cell);
-    free(t->col);
-    memset(t, 0, sizeof *t);
-}
-
-double sweep_table_number(const sweep_table *t, long row, int col)
-{
-    if (row < 0 || row >= t->nrows || col < 0 || col >= t->ncols)
-        return NAN;
-    const char *s = t->cell[row][col];
-    char *end;
-    double v = s[0] ? strtod(s, &end) : NAN;
-    return s[0] && !*end ? v : NAN;
-}
-
-int sweep_table_column(const sweep_table *t, const char *name)
-{
-    for (int c = 0; c < t->ncols; c++)
-        if (!strcmp(t->col[c], name))
-            return c;
-    return -1;
-}
-
-#define TABLE_COLS_MAX 4096
-
-static int add_col(sweep_table *t, const char *name)
-{
-    int c = sweep_table_column(t, name);
-    if (c >= 0)
-        return c;
-    if (t->ncols == TABLE_COLS_MAX)
-        return -1;
-    if (t->ncols % 64 == 0) {
-        char **col = realloc(t->col, (size_t)(t->ncols + 64) * sizeof *col);
-        if (!col)
-            return -1;
-        t->col = col;
-    }
-    t->col[t->ncols] = strdup(name);
-    return t->col[t->ncols] ? t->ncols++ : -1;
-}
-
-static int set_cell(sweep_table *t, long r, int c, const char *v)
-{
-    char **row = t->cell[r];
-    free(row[c]);
-    row[c] = strdup(v);
-    return row[c] ? GS_OK : GS_ERR;
-}
-
-int sweep_table_read(const sweep_study *st, sweep_table *t, gs_err *e)
-{
-    memset(t, 0, sizeof *t);
-    t->cell = calloc((size_t)st->ncases, sizeof *t->cell);
-    if (!t->cell)
-        return gs_fail(e, "sweep: out of memory");
-    t->nrows = st->ncases;
-    for (long r = 0; r < t->nrows; r++) {
-        t->cell[r] = calloc(TABLE_COLS_MAX, sizeof **t->cell);
-        if (!t->cell[r]) {
-            sweep_table_free(t);
-            return gs_fail(e, "sweep: out of memory");
-        }
-    }
-    char name[256];
-    add_col(t, "case");
-    for (int a = 0; a < st->naxes; a++) {
-        text h = {0};
-        axis_header(&h, st->axis[a].id);
-        add_col(t, h.s ? h.s : "?");
-        free(h.s);
-    }
-    add_col(t, "status");
-    char *cells[TABLE_COLS_MAX], *head[TABLE_COLS_MAX];
-    for (long k = 1; k <= st->ncases; k++) {
-        long r = k - 1;
-        snprintf(name, sizeof name, "%ld", k);
-        set_cell(t, r, 0, name);
-        for (int a = 0; a < st->naxes; a++) {
-            text v = {0};
-            axis_value(&v, st->axis[a].id, st->axis[a].si[case_index(st, k, a)]);
-            set_cell(t, r, 1 + a, v.s ? v.s : "");
-            free(v.s);
-        }
-        sweep_state s = sweep_case_state(st, k);
-        set_cell(t, r, 1 + st->naxes, sweep_state_names[s]);
-        if (s == CASE_FAILED) {
-            char msg[1024];
-            sweep_case_error(st, k, msg, sizeof msg);
-            int c = add_col(t, "error");
-            if (c < 0 || set_cell(t, r, c, msg) != GS_OK)
-                goto oom;
-        }
-        if (s != CASE_DONE)
-            continue;
-        char path[PATH_MAX + 64];
-        sweep_case_path(st, k, "features.csv", path, sizeof path);
-        char *f = slurp(path, 1 << 24, NULL);
-        if (!f)
-            continue;
-        /* lines: provenance, header, values, end marker */
-        char *save = NULL, *hl = NULL, *vl = NULL;
-        for (char *l = strtok_r(f, "\n", &save); l; l = strtok_r(NULL, "\n", &save)) {
-            if (l[0] == '#')
-                continue;
-            if (!hl)
-                hl = l;
-            else if (!vl)
-                vl = l;
-        }
-        int nh = hl ? csv_split(hl, head, TABLE_COLS_MAX) : -1;
-        int nv = vl ? csv_split(vl, cells, TABLE_COLS_MAX) : (hl && !hl[0] ? 0 : -1);
-        if (nh < 0 || nv != nh) {
-            for (int i = 0; i < nh; i++)
-                free(head[i]);
-            for (int i = 0; i < nv; i++)
-                free(cells[i]);
-            free(f);
-            sweep_table_free(t);
-            return gs_fail(e, "sweep: '%s' is not a case's result (its header and values differ)", path);
-        }
-        for (int i = st->naxes; i < nh; i++) {      /* the parameters are the manifest's */
-            int c = add_col(t, head[i]);
-            if (c < 0 || set_cell(t, r, c, cells[i]) != GS_OK) {
-                for (int j = 0; j < nh; j++) {
-                    free(head[j]);
-                    free(cells[j]);
-                }
-                free(f);
-                goto oom;
-            }
-        }
-        for (int i = 0; i < nh; i++) {
-            free(head[i]);
-            free(cells[i]);
-        }
-        free(f);
-    }
-    /* error last */
-    int ec = sweep_table_column(t, "error");
-    if (ec >= 0 && ec != t->ncols - 1) {
-        char *nm = t->col[ec];
-        memmove(&t->col[ec], &t->col[ec + 1], (size_t)(t->ncols - 1 - ec) * sizeof *t->col);
-        t->col[t->ncols - 1] = nm;
-        for (long r = 0; r < t->nrows; r++) {
-            char *v = t->cell[r][ec];
-            memmove(&t->cell[r][ec], &t->cell[r][ec + 1], (size_t)(t->ncols - 1 - ec) * sizeof **t->cell);
-            t->cell[r][t->ncols - 1] = v;
-        }
-    }
-    for (long r = 0; r < t->nrows; r++)
-        for (int c = 0; c < t->ncols; c++)
-            if (!t->cell[r][c] && set_cell(t, r, c, "") != GS_OK)
-                goto oom;
-    return GS_OK;
-oom:
-    sweep_table_free(t);
-    return gs_fail(e, "sweep: out of memory (or more than %d columns)", TABLE_COLS_MAX);
-}
-
-int sweep_collect(const sweep_study *st, sweep_tally *t, gs_err *e)
-{
-    sweep_table tab;
-    if (sweep_table_read(st, &tab, e) != GS_OK)
-        return GS_ERR;
-    memset(t, 0, sizeof *t);
-    tally_files(st, t);
-    text out = {0}, tm = {0};
-    tprintf(&out, "%s%s sweep collect\n# do: %s\n# %ld cases: %ld done, %ld failed, %ld not run\n", CSV_MAGIC,
-            GS_VERSION, st->do_cmds, t->total, t->done, t->failed, t->total - t->done - t->failed);
-    for (int c = 0; c < tab.ncols; c++) {
-        tprintf(&out, c ? "," : "");
-        csv_cell(&out, tab.col[c]);
-    }
-    tprintf(&out, "\n");
-    for (long r = 0; r < tab.nrows; r++) {
-        for (int c = 0; c < tab.ncols; c++) {
-            tprintf(&out, c ? "," : "");
-            csv_cell(&out, tab.cell[r][c]);
-        }
-        tprintf(&out, "\n");
-    }
-    sweep_table_free(&tab);
-    tprintf(&tm, "%s%s sweep timings\ncase,wall [s],attempts\n", CSV_MAGIC, GS_VERSION);
-    for (long k = 1; k <= st->ncases; k++) {
-        char path[PATH_MAX + 64];
-        sweep_case_path(st, k, "time", path, sizeof path);
-        char *s = slurp(path, 256, NULL);
-        if (s)
-            s[strcspn(s, "\n")] = '\0';
-        tprintf(&tm, "%ld,%s,%d\n", k, s && sweep_case_state(st, k) == CASE_DONE ? s : "",
-                sweep_case_attempts(st, k));
-        free(s);
-    }
-    char path[PATH_MAX + 32];
-    snprintf(path, sizeof path, "%s/results.csv", st->dir);
-    if (text_commit(&out, path, e) != GS_OK) {
-        free(tm.s);
-        return GS_ERR;
-    }
-    snprintf(path, sizeof path, "%s/timings.csv", st->dir);
-    return text_commit(&tm, path, e);
-}

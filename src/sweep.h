@@ -160,7 +160,7 @@ int sweep_status(const sweep_study *st, sweep_tally *t, gs_err *e);
 /* The cases' rows side by side: column names "name [unit]", cells as
  * written (text), one row per case (1..ncases). */
 typedef struct sweep_table {
-    int ncols;
+    int ncols, colcap;  /* columns, and the room each row has */
     char **col;
     long nrows;
     char ***cell;       /* [row][col], "" when the case has no such value */

@@ -23,7 +23,7 @@ LAYERS = [
     ("core", r"gs|strutil|units|lexer"),
     ("numerics and drivers", r"gear|stiffness|dynamics|integrate|analysis|ordertrack|workpool|peaks|aafilter|signals|sigset|labels|gnuplot|bearing|tacho|tsa|indicators|filter|envelope|kurtogram|freqint|cepstrum"),
     ("model adapter", r"params|gearbox"),
-    ("session layer", r"session|session_ops|session_model|session_sets|import|import_\w+|export_\w+|views|view_ops|view_\w+|csv|sweep"),
+    ("session layer", r"session|session_ops|session_model|session_sets|import|import_\w+|export_\w+|views|view_ops|view_\w+|csv|sweep|sweep_\w+"),
     ("commands", r"cmd_\w+|cmdtable|exec|opts|viewtable"),
     ("views", r"shell|tui|tui_\w+|main"),
 ]
