@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cmd.h"
 #include "exec.h"
+#include "export_fmt.h"
 #include "sweep.h"
 #include "strutil.h"
 
@@ -20,7 +21,7 @@ enum { ENGINE_LOCAL, ENGINE_PARALLEL, ENGINE_SLURM };
 typedef struct sweep_options {
     opt_text do_cmds, out;
     opt_int engine, jobs;
-    opt_text indicators;
+    opt_text indicators, signals;
 } sweep_options;
 
 #define SWEEP_ENGINE_OPTS                                                                                   \
@@ -35,6 +36,8 @@ static const opt_def sweep_option_table[] = {
     SWEEP_ENGINE_OPTS,
     OPT_TEXT_(sweep_options, indicators, "indicators", "ay1", NULL,
               "signals whose indicators are features, a LIST, or none"),
+    OPT_TEXT_(sweep_options, signals, "signals", "none", NULL,
+              "also export each case's signals: csv, wav, wavf, flac, mat, mat73, uff, or none"),
     OPT_END,
 };
 
@@ -274,6 +277,16 @@ static int do_sweep(gs_ctx *ctx, int argc, lex_word *argv)
     str_copy(st.do_cmds, o.do_cmds.v, sizeof st.do_cmds);
     str_copy(st.dir, o.out.v, sizeof st.dir);
     str_copy(st.indicators, strcmp(o.indicators.v, "none") ? o.indicators.v : "", sizeof st.indicators);
+    if (strcmp(o.signals.v, "none")) {
+        export_format f;
+        gs_err fe;
+        if (export_format_pick(o.signals.v, "", &f, &fe) != GS_OK) {
+            rc = cmd_fail(ctx, "sweep: signals= must be csv, wav, wavf, flac, mat, mat73, uff or none, got '%s'",
+                          o.signals.v);
+            goto out;
+        }
+        str_copy(st.signals, o.signals.v, sizeof st.signals);
+    }
     if (strchr(st.indicators, ' ')) {
         rc = cmd_fail(ctx, "sweep: indicators= takes NAME,NAME,... or none, got '%s'", o.indicators.v);
         goto out;
@@ -296,6 +309,22 @@ out:
     free(rest);
     sweep_study_free(&st);
     return rc;
+}
+
+/* signals= of the study: the current set's signals to cases/N/signals.EXT,
+ * as export signals writes them (import reads them back). */
+static int export_case_signals(gs_ctx *ctx, const sweep_study *st, long k)
+{
+    const char *f = st->signals;
+    const char *ext = !strcmp(f, "wav") || !strcmp(f, "wavf") ? "wav"
+                      : !strcmp(f, "mat73")                   ? "mat"
+                                                              : f;
+    char name[32], path[PATH_MAX + 64], q[2 * PATH_MAX + 160], line[2 * PATH_MAX + 256];
+    snprintf(name, sizeof name, "signals.%s", ext);
+    sweep_case_path(st, k, name, path, sizeof path);
+    lex_quote(path, q, sizeof q);
+    snprintf(line, sizeof line, "export signals file=%s format=%s", q, f);
+    return exec_line(ctx, line);
 }
 
 /* gearscope --case DIR N: one case, in this process. */
@@ -341,6 +370,8 @@ int sweep_case_main(gs_ctx *ctx, const char *dir, const char *num)
         if (session_load_file(ctx->session, path, &e) == GS_OK) {
             ctx->failures = 0;
             int r = exec_line(ctx, st.do_cmds);
+            if (r == GS_OK && ctx->failures == 0 && !gs_interrupted && st.signals[0])
+                r = export_case_signals(ctx, &st, k);
             fflush(errs);
             clock_gettime(CLOCK_MONOTONIC, &t1);
             if (r == GS_OK && ctx->failures == 0 && !gs_interrupted)
@@ -379,7 +410,7 @@ int sweep_case_main(gs_ctx *ctx, const char *dir, const char *num)
 
 const command_def cmd_sweep = {
     "sweep", do_sweep,
-    "sweep PARAM=LO:HI:N|A,B,C ... do=\"CMDS\" out=DIR [engine=local|parallel|slurm] [jobs=] [indicators=] "
+    "sweep PARAM=LO:HI:N|A,B,C ... do=\"CMDS\" out=DIR [engine=local|parallel|slurm] [jobs=] [indicators=] [signals=] "
     "| sweep run|status|collect DIR",
     "parameter studies: many runs on local cores, GNU Parallel or a Slurm job array, one table of features",
     "Each PARAM=VALUES (a numeric parameter: LO:HI:N for N values evenly\n"
@@ -397,6 +428,8 @@ const command_def cmd_sweep = {
     "running (squeue for Slurm), interrupted and pending cases; sweep\n"
     "collect DIR writes DIR/results.csv, a row per case: case, the swept\n"
     "parameters, status, the features (run summary, indicators of\n"
-    "indicators=, the last peaks with their labels), error.  docs/sweep.md.",
+    "indicators=, the last peaks with their labels), error.  signals=FORMAT\n"
+    "also exports each case's signals to DIR/cases/N/signals.EXT.\n"
+    "docs/sweep.md.",
     COMPLETE_NONE, 0, sweep_choice, sweep_option_table, NULL,
 };

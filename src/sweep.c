@@ -352,7 +352,8 @@ static void study_text(const sweep_study *st, sweep_text *t)
             sweep_printf(t, " %.17g", st->axis[a].si[i]);
         sweep_printf(t, "\n");
     }
-    sweep_printf(t, "indicators %s\ndo %s\n# end of study\n", st->indicators, st->do_cmds);
+    sweep_printf(t, "indicators %s\nsignals %s\ndo %s\n# end of study\n", st->indicators,
+                 st->signals[0] ? st->signals : "none", st->do_cmds);
 }
 
 void sweep_case_path(const sweep_study *st, long k, const char *file, char *buf, size_t n)
@@ -578,6 +579,8 @@ int sweep_study_open(const char *dir, sweep_study *st, gs_err *e)
                 break;
         } else if (!strncmp(l, "indicators ", 11) || !strcmp(l, "indicators")) {
             str_copy(st->indicators, l[10] ? l + 11 : "", sizeof st->indicators);
+        } else if (!strncmp(l, "signals ", 8)) {
+            str_copy(st->signals, strcmp(l + 8, "none") ? l + 8 : "", sizeof st->signals);
         } else if (!strncmp(l, "do ", 3)) {
             str_copy(st->do_cmds, l + 3, sizeof st->do_cmds);
         } else {

@@ -14,7 +14,8 @@
  *                  input), every path quoted for sh
  *   cases/N/       case N (1-based): session.gss (the session with the
  *                  case's values), attempts (a line per start), log (what
- *                  do= printed), features.csv (its result row, complete
+ *                  do= printed), signals.EXT (its signals, when asked),
+ *                  features.csv (its result row, complete
  *                  when it ends with SWEEP_CASE_END), error.txt (why it
  *                  failed), time (its wall time)
  *   results.csv    sweep collect's table; timings.csv its wall times
@@ -54,6 +55,7 @@ typedef struct sweep_study {
     long ncases;                    /* the product of the axes' n */
     char do_cmds[SWEEP_DO_MAX];     /* the commands each case runs */
     char indicators[256];           /* signals whose indicators are features ("" none) */
+    char signals[16];               /* each case's signals exported in this format ("" none) */
 } sweep_study;
 
 /* "LO:HI:N" (N values from LO to HI evenly) or "A,B,C" for parameter id;
