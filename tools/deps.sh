@@ -6,13 +6,16 @@
 # model, which make check uses as an independent reference; tmux drives the
 # dashboard in its tests (tests/tui.exp); valgrind runs make check-valgrind
 # in CI; util-linux gives setpriv (a test as nobody) and prlimit (a
-# file-size limit), mount gives the small tmpfs of tests/faults2.exp.
+# file-size limit), mount gives the small tmpfs of tests/faults2.exp;
+# parallel, slurmctld, slurmd, slurm-client and munge are the sweep engines
+# tests/sweep.exp runs (a single-node Slurm it starts and stops itself).
 set -u
 
 pkgs="gcc make pkg-config libgsl-dev libfftw3-dev libreadline-dev libncurses-dev
       libmatio-dev libsndfile1-dev zlib1g-dev
       gnuplot-nox expect tmux man-db groff-base python3-numpy python3-scipy bc
-      valgrind util-linux mount"
+      valgrind util-linux mount
+      parallel slurmctld slurmd slurm-client munge"
 
 missing=""
 for p in $pkgs; do
