@@ -68,8 +68,10 @@ static int parse_range(gs_ctx *ctx, const char *text, double *lo, double *hi)
 
 static void print_fit(FILE *o, const fit_view *v, const gs_params *p)
 {
-    char solver[32];
+    char solver[48];
     param_choice(P_SOLVER, params_int(p, P_SOLVER), solver, sizeof solver);
+    if (!strcmp(solver, "auto") && v->solver[0])
+        snprintf(solver, sizeof solver, "%s (auto)", v->solver);
     const fit_search *s = &v->search;
     const fit_lines *L = &v->lines;
     if (v->explained)

@@ -19,6 +19,7 @@ typedef struct fit_entry {
     spectrum spec;              /* its model signal's power spectrum */
     double contact_loss[2];
     char model_signal[SIGSET_NAME_MAX];
+    char solver[16];            /* the stepper that ran it (auto's choice named) */
 } fit_entry;
 
 typedef struct fit_state {
@@ -145,6 +146,7 @@ static int model_at(fit_eval *v, double ecc, const fit_entry **out, gs_err *e)
         return gs_fail(e, "fit: out of memory");
     }
     int rc = fit_power_spectrum(sig.v[v->signal], sig.n, sig.fs, v->seglen, FIT_MODEL_SEGS, &en->spec, e);
+    str_copy(en->solver, rr.solver, sizeof en->solver);
     en->contact_loss[0] = sig.contact_loss[0];
     en->contact_loss[1] = sig.contact_loss[1];
     signal_set_free(&sig);
@@ -351,6 +353,7 @@ int session_fit(gs_session *s, const fit_request *rq, const gs_hooks *h, const f
     }
     ev.hits--;  /* that one was the search's */
     fit_model_features(&best->spec, &L, &v.rec, v.fmod);
+    str_copy(v.solver, best->solver, sizeof v.solver);
     v.contact_loss[0] = best->contact_loss[0];
     v.contact_loss[1] = best->contact_loss[1];
     if (spectrum_copy(&best->spec, &v.model_spec, e) != GS_OK) {

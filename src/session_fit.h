@@ -57,6 +57,7 @@ typedef struct fit_view {
     int minima;                 /* the grid's local minima below the threshold: 1 is identifiable */
     char why[320];              /* when not explained: why */
     double contact_loss[2];     /* the best model's */
+    char solver[16];            /* the stepper of the best model's run */
     int runs, hits;             /* model runs made, spectra from the cache, in this fit */
     double wall;                /* s */
 } fit_view;
