@@ -73,97 +73,60 @@ typedef struct radau {
 
 /* ---- small dense LU with partial pivoting ---- */
 
-static int lu_real(double a[DOF][DOF], int p[DOF])
-{
-    for (int k = 0; k < DOF; k++) {
-        int piv = k;
-        for (int i = k + 1; i < DOF; i++)
-            if (fabs(a[i][k]) > fabs(a[piv][k]))
-                piv = i;
-        p[k] = piv;
-        if (a[piv][k] == 0)
-            return -1;
-        if (piv != k)
-            for (int j = 0; j < DOF; j++) {
-                double t = a[k][j];
-                a[k][j] = a[piv][j];
-                a[piv][j] = t;
-            }
-        const double inv = 1 / a[k][k];
-        for (int i = k + 1; i < DOF; i++) {
-            double f = a[i][k] *= inv;
-            if (f != 0)
-                for (int j = k + 1; j < DOF; j++)
-                    a[i][j] -= f * a[k][j];
-        }
+/* One LU with partial pivoting and its solve for each element type: the
+ * real system and the complex one of the transformed Radau matrix.  The
+ * diagonal keeps its inverse, so that a solve multiplies; MAG is the size
+ * a pivot is chosen by (|x|, or |re| + |im|: no sqrt). */
+#define DENSE_LU(T, MAG, lu, solve)                                             \
+    static int lu(T a[DOF][DOF], int p[DOF])                                    \
+    {                                                                           \
+        for (int k = 0; k < DOF; k++) {                                         \
+            int piv = k;                                                        \
+            for (int i = k + 1; i < DOF; i++)                                   \
+                if (MAG(a[i][k]) > MAG(a[piv][k]))                              \
+                    piv = i;                                                    \
+            p[k] = piv;                                                         \
+            if (a[piv][k] == 0)                                                 \
+                return -1;                                                      \
+            if (piv != k)                                                       \
+                for (int j = 0; j < DOF; j++) {                                 \
+                    T t = a[k][j];                                              \
+                    a[k][j] = a[piv][j];                                        \
+                    a[piv][j] = t;                                              \
+                }                                                               \
+            const T inv = 1 / a[k][k];                                          \
+            for (int i = k + 1; i < DOF; i++) {                                 \
+                T f = a[i][k] *= inv;                                           \
+                if (f != 0)                                                     \
+                    for (int j = k + 1; j < DOF; j++)                           \
+                        a[i][j] -= f * a[k][j];                                 \
+            }                                                                   \
+        }                                                                       \
+        for (int k = 0; k < DOF; k++)                                           \
+            a[k][k] = 1 / a[k][k];                                              \
+        return 0;                                                               \
+    }                                                                           \
+    static void solve(T a[DOF][DOF], const int p[DOF], T b[DOF])                \
+    {                                                                           \
+        for (int k = 0; k < DOF; k++) {                                         \
+            T t = b[k];                                                         \
+            b[k] = b[p[k]];                                                     \
+            b[p[k]] = t;                                                        \
+            for (int i = k + 1; i < DOF; i++)                                   \
+                b[i] -= a[i][k] * b[k];                                         \
+        }                                                                       \
+        for (int k = DOF - 1; k >= 0; k--) {                                    \
+            T s = b[k];                                                         \
+            for (int j = k + 1; j < DOF; j++)                                   \
+                s -= a[k][j] * b[j];                                            \
+            b[k] = s * a[k][k];                                                 \
+        }                                                                       \
     }
-    for (int k = 0; k < DOF; k++)
-        a[k][k] = 1 / a[k][k];
-    return 0;
-}
 
-static void solve_real(double a[DOF][DOF], const int p[DOF], double b[DOF])
-{
-    for (int k = 0; k < DOF; k++) {
-        double t = b[k];
-        b[k] = b[p[k]];
-        b[p[k]] = t;
-        for (int i = k + 1; i < DOF; i++)
-            b[i] -= a[i][k] * b[k];
-    }
-    for (int k = DOF - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < DOF; j++)
-            s -= a[k][j] * b[j];
-        b[k] = s * a[k][k];     /* the diagonal holds its inverse (lu_real) */
-    }
-}
-
-static int lu_cplx(cplx a[DOF][DOF], int p[DOF])
-{
-    for (int k = 0; k < DOF; k++) {
-        int piv = k;
-        for (int i = k + 1; i < DOF; i++)
-            if (fabs(creal(a[i][k])) + fabs(cimag(a[i][k])) > fabs(creal(a[piv][k])) + fabs(cimag(a[piv][k])))
-                piv = i;
-        p[k] = piv;
-        if (a[piv][k] == 0)
-            return -1;
-        if (piv != k)
-            for (int j = 0; j < DOF; j++) {
-                cplx t = a[k][j];
-                a[k][j] = a[piv][j];
-                a[piv][j] = t;
-            }
-        const cplx inv = 1 / a[k][k];
-        for (int i = k + 1; i < DOF; i++) {
-            cplx f = a[i][k] *= inv;
-            if (f != 0)
-                for (int j = k + 1; j < DOF; j++)
-                    a[i][j] -= f * a[k][j];
-        }
-    }
-    for (int k = 0; k < DOF; k++)
-        a[k][k] = 1 / a[k][k];
-    return 0;
-}
-
-static void solve_cplx(cplx a[DOF][DOF], const int p[DOF], cplx b[DOF])
-{
-    for (int k = 0; k < DOF; k++) {
-        cplx t = b[k];
-        b[k] = b[p[k]];
-        b[p[k]] = t;
-        for (int i = k + 1; i < DOF; i++)
-            b[i] -= a[i][k] * b[k];
-    }
-    for (int k = DOF - 1; k >= 0; k--) {
-        cplx s = b[k];
-        for (int j = k + 1; j < DOF; j++)
-            s -= a[k][j] * b[j];
-        b[k] = s * a[k][k];     /* the diagonal holds its inverse (lu_cplx) */
-    }
-}
+#define MAG_REAL(x) fabs(x)
+#define MAG_CPLX(x) (fabs(creal(x)) + fabs(cimag(x)))
+DENSE_LU(double, MAG_REAL, lu_real, solve_real)
+DENSE_LU(cplx, MAG_CPLX, lu_cplx, solve_cplx)
 
 /* ---- the method ---- */
 
