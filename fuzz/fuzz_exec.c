@@ -24,6 +24,7 @@ static const char *const safe[] = {
     "help", "set", "show", "reset", "status", "signals", "drop", "quit",
     "spectrum", "peaks", "stft", "waterfall", "rpmmap", "ordermap", "orderspectrum",
     "filter", "envelope", "kurtogram", "integrate", "cepstrum", "tacho", "tsa", "indicators",
+    "fit",      /* on a session without signals it refuses before any model run */
     NULL,
 };
 
